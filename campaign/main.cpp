@@ -1,0 +1,49 @@
+// The `dustdem` executable: parse the subcommand and dispatch (design.md §2).
+// Exit codes: 0 success, 2 bad usage or bad input, 1 failure while running.
+
+#include <cstdio>
+#include <span>
+#include <string_view>
+
+#include "campaign/cli/subcommands.hpp"
+#include "campaign/cli/version.hpp"
+
+namespace {
+
+void print_help() {
+    std::fprintf(stdout,
+                 "dustdem: DEM collisions of porous dust aggregates (JKR + Wada 2007 contacts)\n"
+                 "\n"
+                 "usage: dustdem <command> [options]\n"
+                 "       dustdem --version | --help\n"
+                 "\n"
+                 "commands:\n");
+    for (const auto& c : dem::campaign::subcommands()) {
+        std::fprintf(stdout, "  %-12s %s\n", c.name, c.summary);
+    }
+    std::fprintf(stdout, "\n`dustdem <command> --help` describes a command's options.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        print_help();
+        return 2;
+    }
+    const std::string_view first = argv[1];
+    if (first == "--help" || first == "-h" || first == "help") {
+        print_help();
+        return 0;
+    }
+    if (first == "--version") {
+        std::fprintf(stdout, "%s\n", dem::campaign::version_report().c_str());
+        return 0;
+    }
+    for (const auto& c : dem::campaign::subcommands()) {
+        if (first == c.name) return c.run(std::span<char*>(argv + 2, argv + argc));
+    }
+    std::fprintf(stderr, "dustdem: unknown command '%s'; `dustdem --help` lists the commands\n",
+                 argv[1]);
+    return 2;
+}

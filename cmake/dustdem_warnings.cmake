@@ -1,0 +1,15 @@
+# dustdem_target_options(<target>): the warning, sanitizer and architecture flags every
+# dustdem target gets. Third-party headers are included as SYSTEM so -Werror is ours only.
+function(dustdem_target_options target)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    if(DUSTDEM_WERROR)
+        target_compile_options(${target} PRIVATE -Werror)
+    endif()
+    if(DUSTDEM_SANITIZE)
+        target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+        target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+    endif()
+    if(DUSTDEM_NATIVE)
+        target_compile_options(${target} PUBLIC -march=native)
+    endif()
+endfunction()
