@@ -50,6 +50,7 @@ add_subdirectory(analysis)
 add_subdirectory(campaign)
 
 if(DUSTDEM_BUILD_TESTS)
+    find_package(GTest REQUIRED)
     enable_testing()
     add_subdirectory(tests)
 endif()

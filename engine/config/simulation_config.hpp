@@ -1,0 +1,26 @@
+#pragma once
+/// The parameters of one simulation run, all SI (style.md §10). Defaults are those of
+/// physics.md §10.
+
+#include <cstdint>
+
+#include "engine/contact/material.hpp"
+
+namespace dem {
+
+struct SimulationConfig {
+    Material material = Material::ice();  ///< monomer material (physics.md §1.1)
+    bool friction = true;                 ///< rolling, sliding, twisting springs on
+    double viscoelastic_time = 0.0;       ///< T_vis [s]; 0 = no viscous drag
+    double time_step_tc = 0.1;            ///< Δt / t_c [1] (physics.md §10.3)
+    double skin = 0.3;                    ///< neighbour-list skin / r1 [1]
+    int threads = 0;                      ///< OpenMP threads; 0 = the OpenMP default
+    /// Rebuild the neighbour list at least every this many steps [1]; 0 = only when some
+    /// particle moved more than half the skin (for tests: 1 = every step).
+    std::int64_t rebuild_interval = 0;
+
+    /// Throws ConfigError listing every bad value with its name and the allowed range.
+    void validate() const;
+};
+
+}  // namespace dem

@@ -1,0 +1,68 @@
+#include "engine/contact/contact_table.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "engine/core/check.hpp"
+
+namespace dem {
+
+void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles) {
+    const std::size_t n_new = candidates.size();
+    new_keys_.resize(n_new);
+    new_states_.resize(n_new);
+    lo_index_.resize(n_new);
+    hi_index_.resize(n_new);
+
+    std::size_t old = 0;
+    for (std::size_t k = 0; k < n_new; ++k) {
+        const PairKey key = candidates[k].key;
+        DEM_ASSERT(k == 0 || candidates[k - 1].key < key, "candidates must be sorted, unique");
+        while (old < keys_.size() && keys_[old] < key) {
+            DEM_CHECK(!states_[old].in_contact,
+                      "neighbour rebuild dropped the live contact (" +
+                          std::to_string(keys_[old].lo) + ", " + std::to_string(keys_[old].hi) +
+                          "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
+            ++old;
+        }
+        if (old < keys_.size() && keys_[old] == key) {
+            new_states_[k] = states_[old];
+            ++old;
+        } else {
+            new_states_[k] = ContactState{};
+        }
+        new_keys_[k] = key;
+        lo_index_[k] = candidates[k].lo_index;
+        hi_index_[k] = candidates[k].hi_index;
+    }
+    for (; old < keys_.size(); ++old) {
+        DEM_CHECK(!states_[old].in_contact,
+                  "neighbour rebuild dropped the live contact (" + std::to_string(keys_[old].lo) +
+                      ", " + std::to_string(keys_[old].hi) +
+                      "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
+    }
+    keys_.swap(new_keys_);
+    states_.swap(new_states_);
+
+    offsets_.assign(n_particles + 1, 0);
+    for (std::size_t e = 0; e < n_new; ++e) {
+        ++offsets_[lo_index_[e] + 1];
+        ++offsets_[hi_index_[e] + 1];
+    }
+    for (std::size_t p = 0; p < n_particles; ++p) offsets_[p + 1] += offsets_[p];
+    adjacency_.resize(2 * n_new);
+    std::vector<std::uint32_t>& fill = new_fill_;
+    fill.assign(offsets_.begin(), offsets_.end() - 1);
+    for (std::size_t e = 0; e < n_new; ++e) {
+        const auto code = static_cast<std::uint32_t>(2 * e);
+        adjacency_[fill[lo_index_[e]]++] = code;
+        adjacency_[fill[hi_index_[e]]++] = code + 1;
+    }
+}
+
+std::size_t ContactTable::count_in_contact() const {
+    return static_cast<std::size_t>(std::count_if(
+        states_.begin(), states_.end(), [](const ContactState& s) { return s.in_contact; }));
+}
+
+}  // namespace dem

@@ -1,0 +1,66 @@
+#pragma once
+/**
+ * ContactTable: the candidate pairs proposed by the neighbour search, each with its contact
+ * history (style.md §6). Entries are sorted by PairKey of stable ids, so iterating in entry
+ * order fixes the order of every force sum: results do not depend on storage order or on the
+ * number of threads.
+ *
+ * rebuild(candidates) merges a new sorted candidate list in O(n): a pair already present
+ * keeps its state, a new one starts from the default state, and a pair that is no longer a
+ * candidate is dropped, which is legal only if it is not in contact (checked always: the
+ * neighbour cutoff must cover 2 r1 + δ_c + skin).
+ */
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/contact/state.hpp"
+#include "engine/core/ids.hpp"
+
+namespace dem {
+
+/// A candidate pair: its key and the storage indices of its two particles.
+struct Candidate {
+    PairKey key;
+    std::uint32_t lo_index;  ///< storage index of particle key.lo
+    std::uint32_t hi_index;  ///< storage index of particle key.hi
+
+    friend bool operator<(const Candidate& a, const Candidate& b) { return a.key < b.key; }
+};
+
+class ContactTable {
+public:
+    /// Replaces the candidate set (sorted by key, no duplicates), keeping state of pairs that
+    /// stay; rebuilds the per-particle adjacency for n_particles particles. Throws
+    /// SimulationError if a pair in contact would be dropped.
+    void rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles);
+
+    std::size_t size() const { return keys_.size(); }
+    const std::vector<PairKey>& keys() const { return keys_; }
+    const std::vector<std::uint32_t>& lo_index() const { return lo_index_; }
+    const std::vector<std::uint32_t>& hi_index() const { return hi_index_; }
+    std::vector<ContactState>& states() { return states_; }
+    const std::vector<ContactState>& states() const { return states_; }
+
+    /// Adjacency in CSR form: the entries of storage index p are
+    /// adjacency()[adjacency_offsets()[p] … adjacency_offsets()[p+1]), in entry order; each
+    /// is an entry index times 2, plus 1 when p is the entry's hi particle.
+    const std::vector<std::uint32_t>& adjacency_offsets() const { return offsets_; }
+    const std::vector<std::uint32_t>& adjacency() const { return adjacency_; }
+
+    /// Number of entries in contact.
+    std::size_t count_in_contact() const;
+
+private:
+    std::vector<PairKey> keys_;
+    std::vector<std::uint32_t> lo_index_, hi_index_;
+    std::vector<ContactState> states_;
+    std::vector<std::uint32_t> offsets_, adjacency_;
+    // Scratch for rebuild, kept to avoid reallocating.
+    std::vector<PairKey> new_keys_;
+    std::vector<ContactState> new_states_;
+    std::vector<std::uint32_t> new_fill_;
+};
+
+}  // namespace dem

@@ -1,0 +1,107 @@
+#pragma once
+/**
+ * ContactModel: the run-time composition of the contact components (style.md §4) and
+ * evaluate(), the one function that turns a pair's kinematics and history into forces,
+ * torques and ledger increments (physics.md §2–§4, §10.9–§10.10).
+ *
+ * Components: NormalJkr (always), ViscousDamping (T_vis > 0), SlidingSpring, RollingSpring,
+ * TwistingSpring (frictional models). A model with no spring is frictionless: evaluate()
+ * then does no pointer or torque work at all (physics.md §3.6).
+ *
+ * Order inside evaluate() for a contact (physics.md §3.4):
+ *   events (create at δ ≥ 0, break at δ < −δ_c) → JKR + drag → sliding clamp → rolling
+ *   clamp → sliding force/torques → rolling torques → twist update, clamp, torques.
+ *
+ * Ledger conventions (physics.md §8.6, §10.9):
+ *   creation books −U_n(δ) at the δ where it is detected (the jump from U = 0);
+ *   breaking books U_n(−δ_c) + U_r + U_s + U_t (the springs vanish with the contact);
+ *   a clamp books the exact drop of the stored spring energy under its mode;
+ *   drag books F_D v_rel Δt.
+ */
+
+#include <cstdint>
+#include <optional>
+
+#include "engine/contact/damping_viscous.hpp"
+#include "engine/contact/material.hpp"
+#include "engine/contact/normal_jkr.hpp"
+#include "engine/contact/rolling_spring.hpp"
+#include "engine/contact/sliding_spring.hpp"
+#include "engine/contact/state.hpp"
+#include "engine/contact/twisting_spring.hpp"
+#include "engine/core/vec3.hpp"
+
+namespace dem {
+
+struct ContactModel {
+    NormalJkr normal;
+    std::optional<ViscousDamping> damping;
+    std::optional<SlidingSpring> sliding;
+    std::optional<RollingSpring> rolling;
+    std::optional<TwistingSpring> twisting;
+
+    /// The paper's models: friction switches all three springs on (k_r, k_s, k_t of
+    /// physics.md §1.2) or off; viscoelastic_time T_vis [s] ≥ 0, 0 = no drag.
+    /// Throws ConfigError for T_vis < 0 or not finite.
+    static ContactModel make(const MaterialConstants& c, bool friction, double viscoelastic_time);
+
+    bool is_frictionless() const { return !sliding && !rolling && !twisting; }
+};
+
+/// Force and torques of one contact: on lo; on hi the force is −force_lo.
+struct ContactForces {
+    Vec3 force_lo = Vec3::Zero();   ///< [N]
+    Vec3 torque_lo = Vec3::Zero();  ///< [N m]
+    Vec3 torque_hi = Vec3::Zero();  ///< [N m]
+};
+
+/// Ledger increments of a set of contacts over one step.
+struct ContactTally {
+    double dissipated_connection = 0.0;  ///< E_dis,c [J]
+    double dissipated_viscous = 0.0;     ///< E_dis,v [J]
+    double dissipated_rolling = 0.0;     ///< E_dis,r [J]
+    double dissipated_sliding = 0.0;     ///< E_dis,s [J]
+    double dissipated_twisting = 0.0;    ///< E_dis,t [J]
+    std::int64_t connections = 0;        ///< N_con [1]
+    std::int64_t disconnections = 0;     ///< N_cut [1]
+
+    ContactTally& operator+=(const ContactTally& o) {
+        dissipated_connection += o.dissipated_connection;
+        dissipated_viscous += o.dissipated_viscous;
+        dissipated_rolling += o.dissipated_rolling;
+        dissipated_sliding += o.dissipated_sliding;
+        dissipated_twisting += o.dissipated_twisting;
+        connections += o.connections;
+        disconnections += o.disconnections;
+        return *this;
+    }
+};
+
+/// Relative kinematics of a pair (lo minus hi), at the force evaluation of a step.
+struct PairMotion {
+    Vec3 separation;        ///< x_lo − x_hi at the new positions [m]
+    Vec3 velocity;          ///< v_lo − v_hi at the half step [m s^-1]
+    Vec3 angular_velocity;  ///< ω_lo − ω_hi at the half step [rad s^-1]
+};
+
+/**
+ * Evaluates one candidate pair. `state` pointers must already be rotated to the new
+ * orientations. Creates or breaks the contact by the hysteresis rule, updates the history,
+ * and adds ledger increments to `tally` (dt [s] is the step; dt = 0 books nothing
+ * time-integrated and skips the twist update, for the initial force evaluation).
+ * Returns the forces (zero when not in contact).
+ */
+ContactForces evaluate(const ContactModel& model, const PairMotion& motion, double dt,
+                       ContactState& state, ContactTally& tally);
+
+/// Stored potential energies of one contact in state `state` at separation x_lo − x_hi.
+struct ContactPotential {
+    double normal = 0.0;     ///< U_n [J]
+    double rolling = 0.0;    ///< U_r [J]
+    double sliding = 0.0;    ///< U_s [J]
+    double twisting = 0.0;   ///< U_t [J]
+};
+ContactPotential potential(const ContactModel& model, const Vec3& separation,
+                           const ContactState& state);
+
+}  // namespace dem

@@ -1,0 +1,312 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <omp.h>
+
+#include "engine/core/check.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/integrate/velocity_verlet.hpp"
+
+namespace dem {
+namespace {
+
+/// Contacts are summed in chunks of this many entries, then the chunks in order: the sums
+/// do not depend on how entries are split among threads.
+constexpr std::size_t chunk_size = 2048;
+
+bool finite(const Vec3& v) { return v.allFinite(); }
+
+void validate_state(const InitialState& s) {
+    const std::size_t n = s.position.size();
+    std::vector<std::string> problems;
+    if (n == 0) problems.emplace_back("position: at least one particle is needed");
+    if (!s.velocity.empty() && s.velocity.size() != n)
+        problems.push_back("velocity: " + std::to_string(s.velocity.size()) + " entries for " +
+                           std::to_string(n) + " particles");
+    if (!s.angular_velocity.empty() && s.angular_velocity.size() != n)
+        problems.push_back("angular_velocity: " + std::to_string(s.angular_velocity.size()) +
+                           " entries for " + std::to_string(n) + " particles");
+    if (!s.id.empty()) {
+        if (s.id.size() != n) {
+            problems.push_back("id: " + std::to_string(s.id.size()) + " entries for " +
+                               std::to_string(n) + " particles");
+        } else {
+            std::vector<bool> seen(n, false);
+            for (const ParticleId i : s.id) {
+                if (i >= n || seen[i]) {
+                    problems.push_back("id: " + std::to_string(i) +
+                                       " is out of range or repeated; ids must be a "
+                                       "permutation of 0 … N−1");
+                    break;
+                }
+                seen[i] = true;
+            }
+        }
+    }
+    auto check_finite = [&](const std::vector<Vec3>& v, const char* name) {
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            if (!finite(v[k])) {
+                problems.push_back(std::string(name) + "[" + std::to_string(k) +
+                                   "] is not finite");
+                return;
+            }
+        }
+    };
+    check_finite(s.position, "position");
+    check_finite(s.velocity, "velocity");
+    check_finite(s.angular_velocity, "angular_velocity");
+    if (!problems.empty()) {
+        std::string msg = "invalid initial state:";
+        for (const auto& p : problems) msg += "\n  " + p;
+        throw ConfigError(msg);
+    }
+}
+
+}  // namespace
+
+Simulation::Simulation(const SimulationConfig& config, InitialState state)
+    : config_(config),
+      constants_((config.validate(), MaterialConstants::from(config.material))),
+      model_(ContactModel::make(constants_, config.friction, config.viscoelastic_time)),
+      dt_(config.time_step_tc * constants_.time_unit),
+      threads_(config.threads > 0 ? config.threads : omp_get_max_threads()) {
+    validate_state(state);
+    const std::size_t n = state.position.size();
+    const double r1 = constants_.input.radius;
+    const double skin = config.skin * r1;
+    neighbor_cutoff_ = 2.0 * r1 + constants_.critical_compression + skin;
+    half_skin2_ = 0.25 * skin * skin;
+
+    particles_.resize(n);
+    particles_.position = std::move(state.position);
+    if (!state.velocity.empty()) particles_.velocity = std::move(state.velocity);
+    if (!state.angular_velocity.empty()) particles_.angular_velocity = std::move(state.angular_velocity);
+    if (state.id.empty()) {
+        for (std::size_t k = 0; k < n; ++k) particles_.id[k] = static_cast<ParticleId>(k);
+    } else {
+        particles_.id = std::move(state.id);
+    }
+    index_of_id_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) index_of_id_[particles_.id[k]] = static_cast<std::uint32_t>(k);
+    rotation_.assign(model_.is_frictionless() ? 0 : n, Mat3::Identity());
+
+    rebuild_neighbors();
+    // Initial contacts: every pair within 2 r1, with zero spring displacements.
+    auto& states = table_.states();
+    for (std::size_t e = 0; e < table_.size(); ++e) {
+        const Vec3 sep = particles_.position[table_.lo_index()[e]] - particles_.position[table_.hi_index()[e]];
+        if (sep.norm() <= 2.0 * r1) {
+            const Vec3 n_c = sep.normalized();
+            states[e].in_contact = true;
+            states[e].pointer_lo = -n_c;
+            states[e].pointer_hi = n_c;
+            states[e].normal = n_c;
+            states[e].twist = 0.0;
+        }
+    }
+    compute_forces(0.0, false, false);
+}
+
+void Simulation::rebuild_neighbors() {
+    grid_.find_pairs(particles_.position, particles_.id, index_of_id_, neighbor_cutoff_, threads_,
+                     candidates_);
+    table_.rebuild(candidates_, particles_.size());
+    entry_forces_.resize(table_.size());
+    const std::size_t n_chunks = (table_.size() + chunk_size - 1) / chunk_size;
+    chunk_tally_.resize(n_chunks);
+    chunk_bad_entry_.resize(n_chunks);
+    position_at_rebuild_ = particles_.position;
+    steps_since_rebuild_ = 0;
+    ++rebuilds_;
+}
+
+void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
+    const std::size_t n_entries = table_.size();
+    const std::size_t n_chunks = chunk_tally_.size();
+    const auto& lo = table_.lo_index();
+    const auto& hi = table_.hi_index();
+    auto& states = table_.states();
+    const bool frictionless = model_.is_frictionless();
+    const auto& x = particles_.position;
+    const auto& v = particles_.velocity;
+    const auto& w = particles_.angular_velocity;
+
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp for schedule(static)
+        for (std::size_t c = 0; c < n_chunks; ++c) {
+            ContactTally tally;
+            std::int64_t bad = -1;
+            const std::size_t end = std::min(n_entries, (c + 1) * chunk_size);
+            for (std::size_t e = c * chunk_size; e < end; ++e) {
+                ContactState& s = states[e];
+                const std::uint32_t i = lo[e];
+                const std::uint32_t j = hi[e];
+                if (rotate_pointers && s.in_contact) {
+                    s.pointer_lo = (rotation_[i] * s.pointer_lo).normalized();
+                    s.pointer_hi = (rotation_[j] * s.pointer_hi).normalized();
+                }
+                PairMotion motion{x[i] - x[j], v[i] - v[j],
+                                  frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};
+                const ContactForces f = evaluate(model_, motion, dt, s, tally);
+                if (bad < 0 && !(finite(f.force_lo) && finite(f.torque_lo) && finite(f.torque_hi))) {
+                    bad = static_cast<std::int64_t>(e);
+                }
+                entry_forces_[e] = f;
+            }
+            chunk_tally_[c] = tally;
+            chunk_bad_entry_[c] = bad;
+        }
+
+        // Gather in the fixed entry order of each particle's adjacency list.
+        const auto& offsets = table_.adjacency_offsets();
+        const auto& adjacency = table_.adjacency();
+        const double h_over_m = 0.5 * dt / constants_.mass;
+        const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
+        const std::size_t n = particles_.size();
+#pragma omp for schedule(static)
+        for (std::size_t p = 0; p < n; ++p) {
+            Vec3 force = Vec3::Zero();
+            Vec3 torque = Vec3::Zero();
+            for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
+                const std::uint32_t code = adjacency[k];
+                const ContactForces& f = entry_forces_[code >> 1];
+                if (code & 1U) {
+                    force -= f.force_lo;
+                    torque += f.torque_hi;
+                } else {
+                    force += f.force_lo;
+                    torque += f.torque_lo;
+                }
+            }
+            particles_.force[p] = force;
+            if (kick) particles_.velocity[p] += h_over_m * force;
+            if (!frictionless) {
+                particles_.torque[p] = torque;
+                if (kick) particles_.angular_velocity[p] += h_over_i * torque;
+            }
+        }
+    }
+
+    for (std::size_t c = 0; c < n_chunks; ++c) {
+        if (chunk_bad_entry_[c] >= 0) {
+            const auto e = static_cast<std::size_t>(chunk_bad_entry_[c]);
+            std::ostringstream os;
+            os << "non-finite contact force at step " << steps_ << " (t = " << time_
+               << " s) between particles " << table_.keys()[e].lo << " and "
+               << table_.keys()[e].hi;
+            throw SimulationError(os.str());
+        }
+    }
+    if (dt > 0.0) {
+        for (std::size_t c = 0; c < n_chunks; ++c) accumulated_ += chunk_tally_[c];
+    }
+}
+
+void Simulation::step() {
+    const double dt = dt_;
+    const double h_over_m = 0.5 * dt / constants_.mass;
+    const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
+    const bool frictionless = model_.is_frictionless();
+    const std::size_t n = particles_.size();
+    double max_move2 = 0.0;
+    std::size_t first_bad = n;
+
+#pragma omp parallel for schedule(static) num_threads(threads_) \
+    reduction(max : max_move2) reduction(min : first_bad)
+    for (std::size_t p = 0; p < n; ++p) {
+        Vec3& vel = particles_.velocity[p];
+        vel += h_over_m * particles_.force[p];
+        particles_.position[p] += dt * vel;
+        if (!frictionless) {
+            Vec3& omega = particles_.angular_velocity[p];
+            omega += h_over_i * particles_.torque[p];
+            rotation_[p] = rotation_matrix(dt * omega);
+        }
+        if (!finite(particles_.position[p])) first_bad = std::min(first_bad, p);
+        max_move2 = std::max(max_move2, (particles_.position[p] - position_at_rebuild_[p]).squaredNorm());
+    }
+    if (first_bad < n) {
+        std::ostringstream os;
+        os << "non-finite position at step " << steps_ + 1 << " of particle "
+           << particles_.id[first_bad];
+        throw SimulationError(os.str());
+    }
+
+    ++steps_since_rebuild_;
+    if (max_move2 > half_skin2_ ||
+        (config_.rebuild_interval > 0 && steps_since_rebuild_ >= config_.rebuild_interval)) {
+        rebuild_neighbors();
+    }
+    compute_forces(dt, !frictionless, true);
+    ++steps_;
+    time_ = static_cast<double>(steps_) * dt;
+}
+
+Progress Simulation::progress() const {
+    return Progress{steps_, time_, table_.count_in_contact(), accumulated_.connections,
+                    accumulated_.disconnections};
+}
+
+void Simulation::run(std::int64_t steps, Observer* observer, std::int64_t progress_every) {
+    DEM_CHECK(progress_every >= 1, "progress_every must be >= 1");
+    for (std::int64_t k = 1; k <= steps; ++k) {
+        step();
+        if (observer != nullptr && k % progress_every == 0) observer->on_progress(progress(), *this);
+    }
+}
+
+bool Simulation::run_until(const std::function<bool(const Simulation&)>& stop,
+                           std::int64_t check_every, std::int64_t max_steps, Observer* observer,
+                           std::int64_t progress_every) {
+    DEM_CHECK(check_every >= 1 && progress_every >= 1, "check_every and progress_every must be >= 1");
+    for (std::int64_t k = 1; k <= max_steps; ++k) {
+        step();
+        if (observer != nullptr && k % progress_every == 0) observer->on_progress(progress(), *this);
+        if (k % check_every == 0 && stop(*this)) return true;
+    }
+    return false;
+}
+
+EnergyLedger Simulation::ledger() const {
+    EnergyLedger l;
+    const double m = constants_.mass;
+    const double inertia = constants_.moment_of_inertia;
+    for (std::size_t p = 0; p < particles_.size(); ++p) {
+        l.kinetic_translational += 0.5 * m * particles_.velocity[p].squaredNorm();
+        l.kinetic_rotational += 0.5 * inertia * particles_.angular_velocity[p].squaredNorm();
+    }
+    const auto& states = table_.states();
+    for (std::size_t e = 0; e < table_.size(); ++e) {
+        if (!states[e].in_contact) continue;
+        const Vec3 sep = particles_.position[table_.lo_index()[e]] - particles_.position[table_.hi_index()[e]];
+        const ContactPotential u = potential(model_, sep, states[e]);
+        l.potential_normal += u.normal;
+        l.potential_rolling += u.rolling;
+        l.potential_sliding += u.sliding;
+        l.potential_twisting += u.twisting;
+    }
+    l.dissipated_connection = accumulated_.dissipated_connection;
+    l.dissipated_viscous = accumulated_.dissipated_viscous;
+    l.dissipated_rolling = accumulated_.dissipated_rolling;
+    l.dissipated_sliding = accumulated_.dissipated_sliding;
+    l.dissipated_twisting = accumulated_.dissipated_twisting;
+    l.connections = accumulated_.connections;
+    l.disconnections = accumulated_.disconnections;
+    return l;
+}
+
+std::vector<PairKey> Simulation::live_contacts() const {
+    std::vector<PairKey> out;
+    const auto& states = table_.states();
+    for (std::size_t e = 0; e < table_.size(); ++e) {
+        if (states[e].in_contact) out.push_back(table_.keys()[e]);
+    }
+    return out;
+}
+
+}  // namespace dem

@@ -1,0 +1,99 @@
+// Derived constants of the ice preset against the values of physics.md §1.2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/contact/material.hpp"
+#include <nlohmann/json.hpp>
+
+#include "engine/core/errors.hpp"
+
+namespace dem {
+namespace {
+
+// physics.md §1.2 quotes 5–6 significant digits; 1e-4 relative covers the rounding.
+constexpr double table_rel = 1e-4;
+
+void expect_rel(double actual, double expected, double rel, const char* what) {
+    EXPECT_NEAR(actual, expected, rel * std::abs(expected)) << what;
+}
+
+TEST(Material, IcePresetDerivedConstantsMatchPhysicsTable) {
+    const auto c = MaterialConstants::from(Material::ice());
+    expect_rel(c.reduced_radius, 5.0e-8, table_rel, "R");
+    expect_rel(c.reduced_youngs_modulus, 3.7333e9, table_rel, "E*");
+    expect_rel(c.shear_modulus, 2.8e9, table_rel, "G");
+    expect_rel(c.mass, 4.18879e-18, table_rel, "m1");
+    expect_rel(c.moment_of_inertia, 1.67552e-32, table_rel, "I1");
+    expect_rel(c.pull_off_force, 4.71239e-8, table_rel, "F_c");
+    expect_rel(c.equilibrium_contact_radius, 1.23712e-8, table_rel, "a0");
+    expect_rel(c.equilibrium_compression, 1.02031e-9, table_rel, "delta0");
+    expect_rel(c.critical_compression, 8.42248e-10, table_rel, "delta_c");
+    expect_rel(c.breaking_energy, 6.1225e-17, table_rel, "E_break");
+    expect_rel(c.rolling_stiffness, 3.76991, table_rel, "k_r");
+    expect_rel(c.sliding_stiffness, 79.1757, table_rel, "k_s");
+    expect_rel(c.twisting_stiffness, 1.41372e-14, table_rel, "k_t");
+    expect_rel(c.critical_sliding_displacement, 4.30705e-10, table_rel, "zeta_crit");
+    expect_rel(c.critical_twisting_angle, 0.0198944, table_rel, "phi_crit");
+    expect_rel(c.time_unit, 1.9365e-10, table_rel, "t_c");
+    expect_rel(c.rolling_energy(), 4.7374e-16, table_rel, "E_roll");
+    expect_rel(c.sliding_energy(), 5.3566e-15, table_rel, "E_slide");
+    expect_rel(c.twisting_energy(), 4.4179e-16, table_rel, "E_twist");
+}
+
+TEST(Material, TimeUnitEqualsSqrtOfHalfMassTimesCriticalCompressionOverPullOff) {
+    // physics.md §1.2: t_c is numerically sqrt((m1/2) δ_c / F_c); the 0.95 prefactor is
+    // rounded, hence 1e-3.
+    const auto c = MaterialConstants::from(Material::ice());
+    expect_rel(c.time_unit, std::sqrt(0.5 * c.mass * c.critical_compression / c.pull_off_force),
+               1e-3, "t_c");
+}
+
+TEST(Material, WadaFragmentationVelocityFormulaGives57MetresPerSecond) {
+    // physics.md §1.2 and §9.1: 15 sqrt(E_break/m1) = 57.35 m/s.
+    const auto c = MaterialConstants::from(Material::ice());
+    EXPECT_NEAR(15.0 * std::sqrt(c.breaking_energy / c.mass), 57.35, 0.01);
+}
+
+TEST(Material, RejectsNonPhysicalInputsNamingParameterAndValue) {
+    auto message_of = [](Material m) -> std::string {
+        try {
+            MaterialConstants::from(m);
+        } catch (const ConfigError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    Material m;
+    m.radius = -1e-7;
+    EXPECT_NE(message_of(m).find("radius = -1e-07"), std::string::npos) << message_of(m);
+    m = Material{};
+    m.poisson_ratio = 0.5;
+    EXPECT_NE(message_of(m).find("poisson_ratio = 0.5"), std::string::npos);
+    EXPECT_NE(message_of(m).find("(-1, 0.5)"), std::string::npos);
+    m = Material{};
+    m.surface_energy = 0.0;
+    EXPECT_NE(message_of(m).find("surface_energy = 0"), std::string::npos);
+    m = Material{};
+    m.youngs_modulus = NAN;
+    EXPECT_NE(message_of(m).find("youngs_modulus"), std::string::npos);
+    m = Material{};
+    m.density = -3;
+    m.critical_rolling_displacement = 0;
+    const std::string both = message_of(m);
+    EXPECT_NE(both.find("density"), std::string::npos) << "all problems are listed";
+    EXPECT_NE(both.find("critical_rolling_displacement"), std::string::npos);
+}
+
+TEST(Material, JsonOverridesAndRejectsUnknownKeys) {
+    const auto m = material_from_json(nlohmann::json{{"preset", "ice"}, {"radius_m", 2e-7}});
+    EXPECT_DOUBLE_EQ(m.radius, 2e-7);
+    EXPECT_DOUBLE_EQ(m.surface_energy, 0.1);
+    EXPECT_THROW(material_from_json(nlohmann::json{{"surface_enrgy", 0.1}}), ConfigError);
+    EXPECT_THROW(material_from_json(nlohmann::json{{"preset", "silicate"}}), ConfigError);
+    EXPECT_THROW(material_from_json(nlohmann::json{{"radius_m", "big"}}), ConfigError);
+    EXPECT_THROW(material_from_json(nlohmann::json{{"poisson_ratio", 0.7}}), ConfigError);
+}
+
+}  // namespace
+}  // namespace dem
