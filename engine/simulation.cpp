@@ -71,7 +71,8 @@ void validate_state(const InitialState& s) {
 Simulation::Simulation(const SimulationConfig& config, InitialState state)
     : config_(config),
       constants_((config.validate(), MaterialConstants::from(config.material))),
-      model_(ContactModel::make(constants_, config.friction, config.viscoelastic_time)),
+      model_(ContactModel::make(constants_, config.friction, config.viscoelastic_time,
+                                config.clamp_dissipation)),
       dt_(config.time_step_tc * constants_.time_unit),
       threads_(config.threads > 0 ? config.threads : omp_get_max_threads()) {
     validate_state(state);
@@ -119,6 +120,7 @@ void Simulation::rebuild_neighbors() {
     const std::size_t n_chunks = (table_.size() + chunk_size - 1) / chunk_size;
     chunk_tally_.resize(n_chunks);
     chunk_bad_entry_.resize(n_chunks);
+    chunk_events_.resize(n_chunks);
     position_at_rebuild_ = particles_.position;
     steps_since_rebuild_ = 0;
     ++rebuilds_;
@@ -134,6 +136,9 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const auto& x = particles_.position;
     const auto& v = particles_.velocity;
     const auto& w = particles_.angular_velocity;
+    const auto& f_old = particles_.force;  // F(t), overwritten only by the gather below
+    const bool predict_velocity = model_.damping.has_value() && kick;
+    const double h_over_m_predict = 0.5 * dt / constants_.mass;
 
 #pragma omp parallel num_threads(threads_)
     {
@@ -141,6 +146,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         for (std::size_t c = 0; c < n_chunks; ++c) {
             ContactTally tally;
             std::int64_t bad = -1;
+            std::vector<ContactEvent>& events = chunk_events_[c];
+            events.clear();
             const std::size_t end = std::min(n_entries, (c + 1) * chunk_size);
             for (std::size_t e = c * chunk_size; e < end; ++e) {
                 ContactState& s = states[e];
@@ -152,11 +159,23 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                 }
                 PairMotion motion{x[i] - x[j], v[i] - v[j],
                                   frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};
+                if (predict_velocity) {
+                    // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1: second order (physics.md §4).
+                    motion.velocity += h_over_m_predict * (f_old[i] - f_old[j]);
+                }
+                const bool was_in_contact = s.in_contact;
                 const ContactForces f = evaluate(model_, motion, dt, s, tally);
                 if (bad < 0 && !(finite(f.force_lo) && finite(f.torque_lo) && finite(f.torque_hi))) {
                     bad = static_cast<std::int64_t>(e);
                 }
-                entry_forces_[e] = f;
+                if (was_in_contact != s.in_contact) {
+                    // Created: acts from the next opening kick, so it is taken out of this
+                    // closing kick. Broken: acts in this closing kick only.
+                    events.push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
+                    entry_forces_[e] = s.in_contact ? f : ContactForces{};
+                } else {
+                    entry_forces_[e] = f;
+                }
             }
             chunk_tally_[c] = tally;
             chunk_bad_entry_[c] = bad;
@@ -204,6 +223,25 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     }
     if (dt > 0.0) {
         for (std::size_t c = 0; c < n_chunks; ++c) accumulated_ += chunk_tally_[c];
+    }
+    if (kick) {
+        // Event-consistent closing kick (see evaluate() in engine/contact/model.hpp), applied in
+        // entry order so the result is independent of the thread count.
+        const double h_over_m = 0.5 * dt / constants_.mass;
+        const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
+        for (std::size_t c = 0; c < n_chunks; ++c) {
+            for (const ContactEvent& ev : chunk_events_[c]) {
+                const double sign = ev.created ? -1.0 : 1.0;
+                const std::uint32_t i = lo[ev.entry];
+                const std::uint32_t j = hi[ev.entry];
+                particles_.velocity[i] += (sign * h_over_m) * ev.forces.force_lo;
+                particles_.velocity[j] -= (sign * h_over_m) * ev.forces.force_lo;
+                if (!frictionless) {
+                    particles_.angular_velocity[i] += (sign * h_over_i) * ev.forces.torque_lo;
+                    particles_.angular_velocity[j] += (sign * h_over_i) * ev.forces.torque_hi;
+                }
+            }
+        }
     }
 }
 

@@ -110,6 +110,13 @@ private:
     std::vector<ContactForces> entry_forces_;
     std::vector<ContactTally> chunk_tally_;
     std::vector<std::int64_t> chunk_bad_entry_;
+    /// A contact created or broken during this step's force evaluation.
+    struct ContactEvent {
+        std::uint32_t entry;
+        ContactForces forces;  ///< its force and torques at this evaluation
+        bool created;
+    };
+    std::vector<std::vector<ContactEvent>> chunk_events_;
 
     ContactTally accumulated_;
     double time_ = 0.0;

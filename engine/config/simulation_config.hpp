@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "engine/contact/material.hpp"
+#include "engine/contact/model.hpp"
 
 namespace dem {
 
@@ -13,6 +14,8 @@ struct SimulationConfig {
     bool friction = true;                 ///< rolling, sliding, twisting springs on
     double viscoelastic_time = 0.0;       ///< T_vis [s]; 0 = no viscous drag
     double time_step_tc = 0.1;            ///< Δt / t_c [1] (physics.md §10.3)
+    /// Booking of clamp dissipation: ExactDrop (physics.md §10.9) or PlasticWork.
+    ClampDissipation clamp_dissipation = ClampDissipation::ExactDrop;
     double skin = 0.3;                    ///< neighbour-list skin / r1 [1]
     int threads = 0;                      ///< OpenMP threads; 0 = the OpenMP default
     /// Rebuild the neighbour list at least every this many steps [1]; 0 = only when some

@@ -8,14 +8,15 @@
 namespace dem {
 
 ContactModel ContactModel::make(const MaterialConstants& c, bool friction,
-                                double viscoelastic_time) {
+                                double viscoelastic_time, ClampDissipation clamp_dissipation) {
     if (!(std::isfinite(viscoelastic_time) && viscoelastic_time >= 0.0)) {
         std::ostringstream os;
         os << "viscoelastic time T_vis = " << viscoelastic_time
            << " s is not allowed: it must be finite and >= 0 (0 switches the drag off)";
         throw ConfigError(os.str());
     }
-    ContactModel m{NormalJkr::from(c), std::nullopt, std::nullopt, std::nullopt, std::nullopt};
+    ContactModel m{NormalJkr::from(c), std::nullopt, std::nullopt, std::nullopt, std::nullopt,
+                   clamp_dissipation};
     if (viscoelastic_time > 0.0) m.damping = ViscousDamping::from(c, viscoelastic_time);
     if (friction) {
         m.sliding = SlidingSpring::from(c);
@@ -51,9 +52,12 @@ ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double d
     const double delta = contact_distance - d;       // compression δ [m]
 
     if (s.in_contact && delta < -jkr.critical_compression) {
-        // Breaking [physics.md §2.2]: the normal potential at the end of the branch and the
-        // spring energy vanish with the contact (§3.5, §10.9).
-        double released = jkr.breaking_potential();
+        // Breaking [physics.md §2.2]. The step overshot −δ_c; the branch is continued with
+        // its end force F_E(−δ_c), the force the integrator applies in this step's closing
+        // half kick, so the booked potential is U_n(−δ_c) + F_E(−δ_c)(δ + δ_c) (§10.9), plus
+        // the spring energy that vanishes with the contact (§3.5).
+        const double f_end = jkr.breaking_force();
+        double released = jkr.breaking_potential() + f_end * (delta + jkr.critical_compression);
         if (!m.is_frictionless()) {
             released += pointer_springs_energy(m, s.pointer_lo, s.pointer_hi, n_c);
             if (m.twisting) released += m.twisting->potential(s.twist);
@@ -61,6 +65,7 @@ ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double d
         tally.dissipated_connection += released;
         tally.disconnections += 1;
         s = ContactState{};
+        out.force_lo = f_end * n_c;
         return out;
     }
 
@@ -83,24 +88,35 @@ ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double d
         const double v_rel = -motion.velocity.dot(n_c);           // dδ/dt [m s^-1]
         const double f_drag = m.damping->force(a, v_rel);         // F_D [N], physics.md §4
         f_normal += f_drag;
-        tally.dissipated_viscous += f_drag * v_rel * dt;
+        // A contact created in this step acts from the next opening half kick only (see
+        // model.hpp), i.e. for Δt/2 with this force.
+        tally.dissipated_viscous += f_drag * v_rel * (created ? 0.5 * dt : dt);
     }
     out.force_lo = f_normal * n_c;
     if (m.is_frictionless()) return out;
 
     Vec3& n_i = s.pointer_lo;
     Vec3& n_j = s.pointer_hi;
-    // Clamps, sliding then rolling [physics.md §3.4, §10.10], booking the exact drop.
+    // Clamps, sliding then rolling [physics.md §3.4, §10.10]. The drop of U_s + U_r is
+    // measured around each clamp; PlasticWork takes ½k(overshoot)² off it.
+    const bool plastic_work = m.clamp_dissipation == ClampDissipation::PlasticWork;
     if (m.sliding || m.rolling) {
-        const double u0 = pointer_springs_energy(m, n_i, n_j, n_c);
-        if (m.sliding && m.sliding->clamp(n_i, n_j, n_c)) {
-            const double u1 = pointer_springs_energy(m, n_i, n_j, n_c);
-            tally.dissipated_sliding += u0 - u1;
-            if (m.rolling && m.rolling->clamp(n_i, n_j)) {
-                tally.dissipated_rolling += u1 - pointer_springs_energy(m, n_i, n_j, n_c);
+        double u_before = pointer_springs_energy(m, n_i, n_j, n_c);
+        if (m.sliding) {
+            const double over = m.sliding->clamp(n_i, n_j, n_c);
+            if (over > 0.0) {
+                const double u_after = pointer_springs_energy(m, n_i, n_j, n_c);
+                tally.dissipated_sliding += u_before - u_after -
+                                            (plastic_work ? m.sliding->potential_of(over) : 0.0);
+                u_before = u_after;
             }
-        } else if (m.rolling && m.rolling->clamp(n_i, n_j)) {
-            tally.dissipated_rolling += u0 - pointer_springs_energy(m, n_i, n_j, n_c);
+        }
+        if (m.rolling) {
+            const double over = m.rolling->clamp(n_i, n_j);
+            if (over > 0.0) {
+                tally.dissipated_rolling += u_before - pointer_springs_energy(m, n_i, n_j, n_c) -
+                                            (plastic_work ? m.rolling->potential_of(over) : 0.0);
+            }
         }
     }
     if (m.sliding) m.sliding->add(n_i, n_j, n_c, d, out.force_lo, out.torque_lo, out.torque_hi);
@@ -111,8 +127,10 @@ ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double d
             s.twist += dt * motion.angular_velocity.dot(n_mid);  // physics.md §3.3
         }
         const double phi0 = s.twist;
-        if (m.twisting->clamp(s.twist)) {
-            tally.dissipated_twisting += m.twisting->potential(phi0) - m.twisting->potential(s.twist);
+        const double over = m.twisting->clamp(s.twist);
+        if (over > 0.0) {
+            tally.dissipated_twisting += m.twisting->potential(phi0) - m.twisting->potential(s.twist) -
+                                         (plastic_work ? m.twisting->potential(over) : 0.0);
         }
         m.twisting->add(s.twist, n_c, out.torque_lo, out.torque_hi);
     }

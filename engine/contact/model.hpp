@@ -14,8 +14,15 @@
  *
  * Ledger conventions (physics.md §8.6, §10.9):
  *   creation books −U_n(δ) at the δ where it is detected (the jump from U = 0);
- *   breaking books U_n(−δ_c) + U_r + U_s + U_t (the springs vanish with the contact);
- *   a clamp books the exact drop of the stored spring energy under its mode;
+ *   breaking, detected at some δ < −δ_c, books U_n(−δ_c) + F_E(−δ_c)(δ + δ_c) (the branch
+ *   continued with its end force) + U_r + U_s + U_t (the springs vanish with the contact);
+ *   a clamp books under its mode, by ClampDissipation:
+ *     ExactDrop   (physics.md §10.9, the default) the exact drop of the stored spring
+ *                 energy, ½k(|x|² − x_crit²) (plus the change its pointer shift causes in
+ *                 the other pointer spring);
+ *     PlasticWork the plastic work k x_crit (|x| − x_crit), i.e. ExactDrop − ½k(overshoot)²,
+ *                 which is what the integrator's impulses (computed with the clamped spring)
+ *                 actually removed, so the ledger closes to O(Δt²);
  *   drag books F_D v_rel Δt.
  */
 
@@ -33,17 +40,22 @@
 
 namespace dem {
 
+/// How a clamp's dissipation is booked (see the ledger conventions above).
+enum class ClampDissipation { ExactDrop, PlasticWork };
+
 struct ContactModel {
     NormalJkr normal;
     std::optional<ViscousDamping> damping;
     std::optional<SlidingSpring> sliding;
     std::optional<RollingSpring> rolling;
     std::optional<TwistingSpring> twisting;
+    ClampDissipation clamp_dissipation = ClampDissipation::ExactDrop;
 
     /// The paper's models: friction switches all three springs on (k_r, k_s, k_t of
     /// physics.md §1.2) or off; viscoelastic_time T_vis [s] ≥ 0, 0 = no drag.
     /// Throws ConfigError for T_vis < 0 or not finite.
-    static ContactModel make(const MaterialConstants& c, bool friction, double viscoelastic_time);
+    static ContactModel make(const MaterialConstants& c, bool friction, double viscoelastic_time,
+                             ClampDissipation clamp_dissipation = ClampDissipation::ExactDrop);
 
     bool is_frictionless() const { return !sliding && !rolling && !twisting; }
 };
@@ -89,7 +101,14 @@ struct PairMotion {
  * orientations. Creates or breaks the contact by the hysteresis rule, updates the history,
  * and adds ledger increments to `tally` (dt [s] is the step; dt = 0 books nothing
  * time-integrated and skips the twist update, for the initial force evaluation).
- * Returns the forces (zero when not in contact).
+ * Returns the forces: zero when not in contact; on the step a contact breaks, the
+ * continuation force F_E(−δ_c) n_c on lo.
+ *
+ * Event-consistent kicks (Simulation::step): a contact created in a step acts from the next
+ * step's opening half kick on, and a contact broken in a step acts (with the continuation
+ * force) in that step's closing half kick only. Each step's impulse is then the trapezoid of
+ * the force over a path whose potential the ledger books, so contact events cost only the
+ * integrator's smooth O(Δt²) error instead of an O(Δt) energy error per event.
  */
 ContactForces evaluate(const ContactModel& model, const PairMotion& motion, double dt,
                        ContactState& state, ContactTally& tally);

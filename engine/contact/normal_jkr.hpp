@@ -82,6 +82,9 @@ struct NormalJkr {
         return 4.0 * std::cbrt(6.0) * pull_off_force * critical_compression;
     }
 
+    /// The force where a contact breaks, F_E(−δ_c) = −5/9 F_c [N].
+    double breaking_force() const { return force(sqrt_contact_ratio_at(-critical_compression)); }
+
     /// The potential where a contact breaks, U_n(−δ_c) = 4/45 F_c δ_c [J].
     double breaking_potential() const { return potential(sqrt_contact_ratio_at(-critical_compression)); }
 };

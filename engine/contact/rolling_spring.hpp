@@ -32,20 +32,23 @@ struct RollingSpring {
     /// ξ [m] for pointers n_i, n_j (unit).
     Vec3 displacement(const Vec3& n_i, const Vec3& n_j) const { return reduced_radius * (n_i + n_j); }
 
+    /// ½ k x² [J] for a displacement magnitude x [m].
+    double potential_of(double x) const { return 0.5 * stiffness * x * x; }
+
     /// U_r [J] for displacement ξ [m].
     double potential(const Vec3& xi) const { return 0.5 * stiffness * xi.squaredNorm(); }
 
     /// Moves both pointers back so |ξ| = ξ_crit (to first order) if |ξ| > ξ_crit; returns
-    /// whether it did.
-    bool clamp(Vec3& n_i, Vec3& n_j) const {
+    /// the overshoot |ξ| − ξ_crit [m] (0: no clamp).
+    double clamp(Vec3& n_i, Vec3& n_j) const {
         const Vec3 xi = displacement(n_i, n_j);
         const double x = xi.norm();
-        if (x <= critical_displacement) return false;
+        if (x <= critical_displacement) return 0.0;
         const Vec3 c = (1.0 - critical_displacement / x) * xi;  // excess [m]
         const double s = 1.0 / (2.0 * reduced_radius);           // 1/r1
         n_i = shifted_pointer(n_i, c, s);
         n_j = shifted_pointer(n_j, c, s);
-        return true;
+        return x - critical_displacement;
     }
 
     /// Adds the rolling torques on i and j [N m].

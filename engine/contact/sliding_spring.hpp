@@ -37,20 +37,23 @@ struct SlidingSpring {
         return radius * (dn - dn.dot(n_c) * n_c);
     }
 
+    /// ½ k x² [J] for a displacement magnitude x [m].
+    double potential_of(double x) const { return 0.5 * stiffness * x * x; }
+
     /// U_s [J] for displacement ζ [m].
     double potential(const Vec3& zeta) const { return 0.5 * stiffness * zeta.squaredNorm(); }
 
     /// Moves the pointers back so |ζ| = ζ_crit (to first order) if |ζ| > ζ_crit; returns
-    /// whether it did.
-    bool clamp(Vec3& n_i, Vec3& n_j, const Vec3& n_c) const {
+    /// the overshoot |ζ| − ζ_crit [m] (0: no clamp).
+    double clamp(Vec3& n_i, Vec3& n_j, const Vec3& n_c) const {
         const Vec3 zeta = displacement(n_i, n_j, n_c);
         const double z = zeta.norm();
-        if (z <= critical_displacement) return false;
+        if (z <= critical_displacement) return 0.0;
         const Vec3 c = (1.0 - critical_displacement / z) * zeta;  // excess [m]
         const double s = 1.0 / (2.0 * radius);
         n_i = shifted_pointer(n_i, c, s);
         n_j = shifted_pointer(n_j, c, -s);
-        return true;
+        return z - critical_displacement;
     }
 
     /// Adds the sliding force on i [N] and the torques on i and j [N m] at centre distance

@@ -31,11 +31,12 @@ struct TwistingSpring {
     /// U_t [J] for twist φ [rad].
     double potential(double phi) const { return 0.5 * stiffness * phi * phi; }
 
-    /// Clamps φ to [−φ_crit, φ_crit]; returns whether it did.
-    bool clamp(double& phi) const {
-        if (std::abs(phi) <= critical_angle) return false;
+    /// Clamps φ to [−φ_crit, φ_crit]; returns the overshoot |φ| − φ_crit [rad] (0: none).
+    double clamp(double& phi) const {
+        const double overshoot = std::abs(phi) - critical_angle;
+        if (overshoot <= 0.0) return 0.0;
         phi = std::copysign(critical_angle, phi);
-        return true;
+        return overshoot;
     }
 
     /// Adds the twisting torques on i and j [N m] for twist φ [rad] about n_c.

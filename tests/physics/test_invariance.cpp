@@ -1,0 +1,116 @@
+// Frame, permutation, neighbour-rebuild and thread-count invariance (style.md §12,
+// design.md §4): the physics does not depend on how it is computed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "engine/integrate/velocity_verlet.hpp"
+#include "tests/support/builders.hpp"
+#include "tests/support/clusters.hpp"
+
+namespace dem {
+namespace {
+
+const MaterialConstants ice = MaterialConstants::from(Material::ice());
+constexpr std::int64_t steps = 3000;
+
+InitialState oblique() { return test::cluster_collision(120, 30.0, 6e-7, ice, 11); }
+
+/// Positions, velocities and angular velocities by id, after `steps` steps.
+struct Final {
+    std::vector<Vec3> x, v, w;
+    EnergyLedger ledger;
+};
+
+Final run(const SimulationConfig& config, InitialState state) {
+    Simulation sim(config, std::move(state));
+    sim.run(steps);
+    const auto& p = sim.particles();
+    Final f{std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()),
+            sim.ledger()};
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        f.x[p.id[k]] = p.position[k];
+        f.v[p.id[k]] = p.velocity[k];
+        f.w[p.id[k]] = p.angular_velocity[k];
+    }
+    return f;
+}
+
+void expect_bitwise_equal(const Final& a, const Final& b, const char* what) {
+    for (std::size_t k = 0; k < a.x.size(); ++k) {
+        ASSERT_EQ(a.x[k], b.x[k]) << what << ": position of particle " << k;
+        ASSERT_EQ(a.v[k], b.v[k]) << what << ": velocity of particle " << k;
+        ASSERT_EQ(a.w[k], b.w[k]) << what << ": angular velocity of particle " << k;
+    }
+    EXPECT_EQ(a.ledger.dissipated_connection, b.ledger.dissipated_connection) << what;
+    EXPECT_EQ(a.ledger.dissipated_rolling, b.ledger.dissipated_rolling) << what;
+    EXPECT_EQ(a.ledger.dissipated_sliding, b.ledger.dissipated_sliding) << what;
+    EXPECT_EQ(a.ledger.dissipated_twisting, b.ledger.dissipated_twisting) << what;
+    EXPECT_EQ(a.ledger.dissipated_viscous, b.ledger.dissipated_viscous) << what;
+    EXPECT_EQ(a.ledger.connections, b.ledger.connections) << what;
+    EXPECT_EQ(a.ledger.disconnections, b.ledger.disconnections) << what;
+}
+
+TEST(Invariance, PermutedStorageOrderGivesBitwiseEqualPhysics) {
+    const InitialState base = oblique();
+    InitialState shuffled;
+    std::vector<std::size_t> order(base.position.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::reverse(order.begin(), order.end());
+    std::rotate(order.begin(), order.begin() + 37, order.end());
+    for (const std::size_t k : order) {
+        shuffled.position.push_back(base.position[k]);
+        shuffled.velocity.push_back(base.velocity[k]);
+        shuffled.id.push_back(static_cast<ParticleId>(k));
+    }
+    for (const double t_vis : {0.0, 6e-12}) {
+        const auto config = test::ice_config(true, t_vis);
+        expect_bitwise_equal(run(config, base), run(config, shuffled), "permutation");
+    }
+}
+
+TEST(Invariance, RebuildingNeighboursEveryStepGivesBitwiseEqualTrajectory) {
+    // Non-contact candidates contribute exact zeros and contacts keep their key order, so
+    // the candidate set changes nothing.
+    auto every_step = test::ice_config(true);
+    every_step.rebuild_interval = 1;
+    const auto when_needed = test::ice_config(true);
+    expect_bitwise_equal(run(when_needed, oblique()), run(every_step, oblique()), "rebuild");
+}
+
+TEST(Invariance, OneAndTwoThreadsGiveBitwiseEqualResults) {
+    for (const bool friction : {true, false}) {
+        auto one = test::ice_config(friction, 6e-12);
+        auto two = one;
+        two.threads = 2;
+        expect_bitwise_equal(run(one, oblique()), run(two, oblique()), "threads");
+    }
+}
+
+TEST(Invariance, RigidRotationAndTranslationRotateTheResult) {
+    // Round-off differs between frames, and a collision amplifies it; over 3000 steps the
+    // trajectories stay within 1e-6 of a particle radius (measured ~1e-9 r1), far below any
+    // frame-dependent physics error (which would be O(r1)).
+    const Mat3 rot = rotation_matrix(Vec3(0.3, -1.1, 0.7));
+    const Vec3 shift(3e-6, -1e-6, 5e-7);
+    const InitialState base = oblique();
+    InitialState moved = base;
+    for (std::size_t k = 0; k < base.position.size(); ++k) {
+        moved.position[k] = rot * base.position[k] + shift;
+        moved.velocity[k] = rot * base.velocity[k];
+    }
+    const auto config = test::ice_config(true);
+    const Final a = run(config, base);
+    const Final b = run(config, moved);
+    const double r1 = ice.input.radius;
+    for (std::size_t k = 0; k < a.x.size(); ++k) {
+        ASSERT_LT((rot * a.x[k] + shift - b.x[k]).norm(), 1e-6 * r1) << "particle " << k;
+        ASSERT_LT((rot * a.v[k] - b.v[k]).norm(), 1e-6 * 30.0) << "particle " << k;
+    }
+    EXPECT_EQ(a.ledger.connections, b.ledger.connections);
+    EXPECT_NEAR(a.ledger.dissipated(), b.ledger.dissipated(), 1e-9 * a.ledger.dissipated());
+}
+
+}  // namespace
+}  // namespace dem
