@@ -57,9 +57,10 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<P
     const double inv_h = 1.0 / cutoff;  // cells per metre [m^-1]
     const Vec3 extent = (hi - lo) * inv_h;
     DEM_CHECK(extent.maxCoeff() < static_cast<double>(coordinate_limit),
-              "neighbour grid: the particles span " + std::to_string(extent.maxCoeff()) +
-                  " cells along an axis, more than the supported " +
-                  std::to_string(coordinate_limit));
+              "neighbour grid: the particles span " + std::to_string((hi - lo).maxCoeff()) +
+                  " m along an axis, more than the supported " +
+                  std::to_string(static_cast<double>(coordinate_limit) * cutoff) +
+                  " m (a runaway particle?)");
 
     // Coordinates shifted by one so that the neighbour offsets −1 stay non-negative.
     cell_key_.resize(n);

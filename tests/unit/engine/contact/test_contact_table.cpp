@@ -1,0 +1,53 @@
+// ContactTable::rebuild merge cases (style.md §6).
+#include <gtest/gtest.h>
+
+#include "engine/contact/contact_table.hpp"
+#include "engine/core/errors.hpp"
+
+namespace dem {
+namespace {
+
+Candidate pair(ParticleId lo, ParticleId hi) { return {PairKey{lo, hi}, lo, hi}; }
+
+TEST(ContactTable, KeepsStateOfPairsThatStayAndResetsNewOnes) {
+    ContactTable t;
+    t.rebuild({pair(0, 1), pair(1, 2)}, 4);
+    t.states()[1].in_contact = true;
+    t.states()[1].twist = 0.01;
+    t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4);
+    ASSERT_EQ(t.size(), 3u);
+    EXPECT_EQ(t.keys()[1], (PairKey{1, 2}));
+    EXPECT_TRUE(t.states()[1].in_contact);
+    EXPECT_EQ(t.states()[1].twist, 0.01);
+    EXPECT_FALSE(t.states()[0].in_contact);
+    EXPECT_FALSE(t.states()[2].in_contact);
+    EXPECT_EQ(t.count_in_contact(), 1u);
+}
+
+TEST(ContactTable, DroppingALiveContactIsAnError) {
+    ContactTable t;
+    t.rebuild({pair(0, 1), pair(2, 3)}, 4);
+    t.states()[0].in_contact = true;
+    EXPECT_NO_THROW(t.rebuild({pair(0, 1)}, 4)) << "a non-contact may be dropped";
+    try {
+        t.rebuild({pair(2, 3)}, 4);
+        FAIL() << "expected SimulationError";
+    } catch (const SimulationError& e) {
+        EXPECT_NE(std::string(e.what()).find("(0, 1)"), std::string::npos) << e.what();
+    }
+}
+
+TEST(ContactTable, AdjacencyListsEveryEntryOfEachParticleInEntryOrder) {
+    ContactTable t;
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3);
+    const auto& off = t.adjacency_offsets();
+    const auto& adj = t.adjacency();
+    ASSERT_EQ(off, (std::vector<std::uint32_t>{0, 2, 4, 6}));
+    // codes: 2·entry, +1 when the particle is the entry's hi.
+    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 0, adj.begin() + 2), (std::vector<std::uint32_t>{0, 2}));
+    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 2, adj.begin() + 4), (std::vector<std::uint32_t>{1, 4}));
+    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 4, adj.begin() + 6), (std::vector<std::uint32_t>{3, 5}));
+}
+
+}  // namespace
+}  // namespace dem
