@@ -240,9 +240,35 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                     particles_.angular_velocity[i] += (sign * h_over_i) * ev.forces.torque_lo;
                     particles_.angular_velocity[j] += (sign * h_over_i) * ev.forces.torque_hi;
                 }
+                if (config_.restore_event_overshoot) restore_overshoot(i, j, ev.created);
             }
         }
     }
+}
+
+void Simulation::restore_overshoot(std::uint32_t i, std::uint32_t j, bool created) {
+    // The event was detected at δ past its threshold (0 or −δ_c); the ledger booked the
+    // potential there. Hand the potential between the threshold and δ back to the pair's
+    // normal relative motion, so the event books its physical value (−U_n(0) at creation,
+    // U_n(−δ_c) at breaking) and the ledger still closes.
+    const NormalJkr& jkr = model_.normal;
+    const Vec3 sep = particles_.position[i] - particles_.position[j];
+    const double d = sep.norm();
+    const Vec3 n_c = sep / d;
+    const double delta = 2.0 * jkr.radius - d;  // [m]
+    const double energy =                        // ΔK [J]
+        created ? jkr.potential(jkr.sqrt_contact_ratio_at(0.0)) -
+                      jkr.potential(jkr.sqrt_contact_ratio_at(delta))
+                : jkr.breaking_force() * (delta + jkr.critical_compression);
+    const double mu = 0.5 * constants_.mass;  // reduced mass [kg]
+    const double w = (particles_.velocity[i] - particles_.velocity[j]).dot(n_c);  // [m s^-1]
+    const double w2 = w * w + 2.0 * energy / mu;
+    if (w2 < 0.0) return;  // not enough normal motion to take it from: keep the booking
+    const double w_new = std::copysign(std::sqrt(w2), w);
+    const Vec3 dv = (0.5 * (w_new - w)) * n_c;  // equal and opposite: momentum conserved
+    particles_.velocity[i] += dv;
+    particles_.velocity[j] -= dv;
+    accumulated_.dissipated_connection -= energy;
 }
 
 void Simulation::step() {

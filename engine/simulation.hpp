@@ -91,6 +91,9 @@ private:
     /// Forces and torques of every contact into the per-entry arrays, then the per-particle
     /// gather; with kick = true also the closing half kick. dt = 0 for the initial evaluation.
     void compute_forces(double dt, bool rotate_pointers, bool kick);
+    /// Normal impulse returning an event's overshoot energy to the pair (i, j) (storage
+    /// indices); see SimulationConfig::restore_event_overshoot.
+    void restore_overshoot(std::uint32_t i, std::uint32_t j, bool created);
 
     SimulationConfig config_;
     MaterialConstants constants_;

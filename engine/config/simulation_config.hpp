@@ -17,6 +17,13 @@ struct SimulationConfig {
     /// Booking of clamp dissipation: ExactDrop (physics.md §10.9) or PlasticWork.
     ClampDissipation clamp_dissipation = ClampDissipation::ExactDrop;
     double skin = 0.3;                    ///< neighbour-list skin / r1 [1]
+    /// Contact events are detected at step ends, past their thresholds (δ = 0, δ = −δ_c). If
+    /// true, a normal impulse on the pair hands the potential between the threshold and the
+    /// detected δ back to the pair's relative motion, so each event books its physical
+    /// energy (−U_n(0) at creation, U_n(−δ_c) at breaking, physics.md §2.5) and the dynamics
+    /// have no O(Δt) bias from late detection; the ledger closes either way. If false, the
+    /// potential at the detected δ is booked (physics.md §10.9 read literally).
+    bool restore_event_overshoot = true;
     int threads = 0;                      ///< OpenMP threads; 0 = the OpenMP default
     /// Rebuild the neighbour list at least every this many steps [1]; 0 = only when some
     /// particle moved more than half the skin (for tests: 1 = every step).

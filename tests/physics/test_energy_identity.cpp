@@ -34,8 +34,8 @@ SimulationConfig frictional(double time_step_tc, ClampDissipation booking, doubl
 
 TEST(EnergyIdentity, FrictionalClosesToSecondOrderWithPlasticWorkBooking) {
     // Event-consistent kicks make contact events cost O(Δt²); booking clamps by their
-    // plastic work makes plastic flow cost O(Δt²) too. Measured: 2.6e-4 at 0.1 t_c and
-    // 6.3e-5 at 0.05 t_c (order 2.0); the bound 1e-3 is the issue's, order ≥ 1.5 leaves room
+    // plastic work makes plastic flow cost O(Δt²) too. Measured: 3.3e-4 at 0.1 t_c and
+    // 8.8e-5 at 0.05 t_c (order 1.9); the bound 1e-3 is the issue's, order ≥ 1.5 leaves room
     // for the O(Δt^1.5) of the square-root kink of a(δ) at −δ_c.
     const Drift coarse = run_collision(frictional(0.1, ClampDissipation::PlasticWork));
     const Drift fine = run_collision(frictional(0.05, ClampDissipation::PlasticWork));
@@ -73,21 +73,39 @@ TEST(EnergyIdentity, FrictionalWithViscousDragCloses) {
 }
 
 TEST(EnergyIdentity, FrictionlessDissipatesOnlyThroughConnections) {
-    // physics.md §2.5: E_dis,c ≈ (0.8466 N_con + 0.0889 N_cut) F_c δ_c up to the O(Δt) of
-    // detecting events at step ends (creation found at δ > 0 books −U_n(δ) > −U_n(0)).
-    // Measured ratio 1.07 at 0.1 t_c, 1.02 at 0.025 t_c: 10 % and 3 % bounds.
+    // physics.md §2.5: E_dis,c = (0.8466 N_con + 0.0889 N_cut) F_c δ_c. With the overshoot
+    // restored (the default) every event books exactly its physical value, so the identity
+    // holds to round-off (1e-9 allows for a rare event whose pair lacks the normal motion
+    // to take the overshoot back, which keeps its detected booking).
     const double unit = ice.pull_off_force * ice.critical_compression;
-    for (const auto& [tc, bound] : {std::pair{0.1, 0.10}, std::pair{0.025, 0.03}}) {
+    auto formula = [&](const EnergyLedger& l) {
+        return (0.846614 * static_cast<double>(l.connections) +
+                4.0 / 45.0 * static_cast<double>(l.disconnections)) * unit;
+    };
+    for (const double tc : {0.1, 0.025}) {
         const Drift d = run_collision(test::ice_config(false, 0.0, tc));
         const EnergyLedger& l = d.ledger;
         EXPECT_EQ(l.dissipated(), l.dissipated_connection) << "Δt = " << tc << " t_c";
         EXPECT_EQ(l.dissipated_rolling + l.dissipated_sliding + l.dissipated_twisting, 0.0);
         EXPECT_EQ(l.kinetic_rotational, 0.0);
-        const double formula = (0.846614 * static_cast<double>(l.connections) +
-                                4.0 / 45.0 * static_cast<double>(l.disconnections)) * unit;
-        EXPECT_NEAR(l.dissipated_connection / formula, 1.0, bound) << "Δt = " << tc << " t_c";
+        EXPECT_NEAR(l.dissipated_connection / formula(l), 1.0, 1e-5) << "Δt = " << tc << " t_c";
         EXPECT_LT(std::abs(d.relative), 1e-3) << "Δt = " << tc << " t_c";
         EXPECT_GT(l.disconnections, 100) << "the trees must fragment for the test to bite";
+    }
+    // Booking the potential where events are detected instead: the O(Δt) of detecting at
+    // step ends (creation found at δ > 0 books −U_n(δ) > −U_n(0)). Measured ratio 1.07 at
+    // 0.1 t_c and 1.02 at 0.025 t_c: bounds 10 % and 3 %, shrinking with Δt.
+    double previous_error = 1.0;
+    for (const auto& [tc, bound] : {std::pair{0.1, 0.10}, std::pair{0.025, 0.03}}) {
+        SimulationConfig c = test::ice_config(false, 0.0, tc);
+        c.restore_event_overshoot = false;
+        const Drift d = run_collision(c);
+        const double error = d.ledger.dissipated_connection / formula(d.ledger) - 1.0;
+        EXPECT_GT(error, 0.0) << "late detection over-books";
+        EXPECT_LT(error, bound) << "Δt = " << tc << " t_c";
+        EXPECT_LT(error, previous_error);
+        EXPECT_LT(std::abs(d.relative), 1e-3) << "the ledger closes either way";
+        previous_error = error;
     }
 }
 
