@@ -1,0 +1,234 @@
+#pragma once
+/// One task of a campaign (one collision: realization × model × v_col × B²), its status, and
+/// its result (design.md §4). The table result_columns lists every scalar output with its
+/// unit once; the campaign store, the JSON writer and the reducer all iterate it.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace dem::campaign {
+
+/// The state of one task, as the byte stored in /tasks/status (design.md §5).
+enum class TaskStatus : std::uint8_t { Pending = 0, Running = 1, Done = 2, Failed = 3 };
+
+/// "pending", "running", "done" or "failed".
+constexpr std::string_view to_string(TaskStatus status) {
+    switch (status) {
+        case TaskStatus::Pending: return "pending";
+        case TaskStatus::Running: return "running";
+        case TaskStatus::Done: return "done";
+        case TaskStatus::Failed: return "failed";
+    }
+    return "invalid";
+}
+
+/// The status with stored byte `code`, or nothing if `code` is not 0..3.
+constexpr std::optional<TaskStatus> task_status_from_code(std::uint8_t code) {
+    if (code > static_cast<std::uint8_t>(TaskStatus::Failed)) return std::nullopt;
+    return static_cast<TaskStatus>(code);
+}
+
+/** Which stop rule ended a run (physics.md §10.7). The code is what /results/end_reason
+ *  stores; the names are those of the `collide` JSON. Add a rule by adding an enumerator
+ *  and a row of end_reason_table. */
+enum class EndReason : std::int8_t {
+    NotRecorded = -1,  ///< no result written for the task (the file's fill value)
+    Settled = 0,       ///< N_lar and the fragment count did not change in the last 20 % of the run
+    ExtensionCap = 1,  ///< still changing after the last allowed extension (`max_extensions`)
+};
+
+/// One row of the end-reason name table.
+struct EndReasonName {
+    EndReason reason;
+    std::string_view name;
+};
+
+/// Every end reason with its name, in code order.
+inline constexpr std::array<EndReasonName, 3> end_reason_table = {{
+    {EndReason::NotRecorded, "not_recorded"},
+    {EndReason::Settled, "settled"},
+    {EndReason::ExtensionCap, "extension_cap"},
+}};
+
+/// The name of `reason` ("settled", ...), or "invalid" for a code outside the table.
+constexpr std::string_view end_reason_name(EndReason reason) {
+    for (const auto& row : end_reason_table) {
+        if (row.reason == reason) return row.name;
+    }
+    return "invalid";
+}
+
+/// The end reason called `name`, or nothing.
+constexpr std::optional<EndReason> end_reason_from_name(std::string_view name) {
+    for (const auto& row : end_reason_table) {
+        if (row.name == name) return row.reason;
+    }
+    return std::nullopt;
+}
+
+/// The end reason with stored code `code`, or nothing if the table has no such code.
+constexpr std::optional<EndReason> end_reason_from_code(std::int64_t code) {
+    for (const auto& row : end_reason_table) {
+        if (static_cast<std::int64_t>(row.reason) == code) return row.reason;
+    }
+    return std::nullopt;
+}
+
+/** The outputs of one collision (design.md §4); the inputs live in the task's grid point.
+ *  Defaults are the "not written" values the campaign file is filled with: NaN for reals,
+ *  −1 for counts, EndReason::NotRecorded, no fragments. */
+struct TaskResult {
+    static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+
+    double f_gro = unset;             ///< growth efficiency (N_lar − N_tar)/N_pro [1]
+    std::int64_t n_lar = -1;          ///< particles in the largest fragment [1]
+    double e_kin0_J = unset;          ///< initial kinetic energy, centre-of-mass frame [J]
+    double e_dis_c_J = unset;         ///< dissipated by connection and disconnection [J]
+    double e_dis_v_J = unset;         ///< dissipated by normal viscous damping [J]
+    double e_dis_roll_J = unset;      ///< dissipated by rolling [J]
+    double e_dis_slide_J = unset;     ///< dissipated by sliding [J]
+    double e_dis_twist_J = unset;     ///< dissipated by twisting [J]
+    double e_dis_tot_J = unset;       ///< sum of the dissipation channels [J]
+    double energy_error_rel = unset;  ///< |E(t_end) + E_dis − E(0)| / e_kin0_J [1]
+    std::int64_t n_con = -1;          ///< contacts created during the run [1]
+    std::int64_t n_cut = -1;          ///< contacts broken during the run [1]
+    std::int64_t steps = -1;          ///< integration steps taken [1]
+    double t_end_s = unset;           ///< simulated time at the end of the run [s]
+    EndReason end_reason = EndReason::NotRecorded;  ///< the stop rule that ended the run
+    double wall_s = unset;                          ///< wall-clock time of the run [s]
+    std::int64_t threads = -1;                      ///< OpenMP threads used [1]
+
+    /// Fragment spectrum: (size [particles], count) pairs, sizes strictly ascending, every
+    /// size and count ≥ 1.
+    std::vector<std::pair<std::int64_t, std::int64_t>> fragments;
+};
+
+/// A pointer to one scalar member of TaskResult, of one of the three stored kinds.
+using ResultMember =
+    std::variant<double TaskResult::*, std::int64_t TaskResult::*, EndReason TaskResult::*>;
+
+/// One scalar result column: /results/<name> in the campaign file, <name> in the JSON.
+struct ResultColumn {
+    std::string_view name;         ///< dataset name and JSON key (unit in the name, style §8)
+    std::string_view unit;         ///< the `units` attribute: "1" for pure numbers
+    std::string_view description;  ///< one line for humans (HDF5 `description` attribute)
+    ResultMember member;           ///< where the value lives in TaskResult
+};
+
+/// Every scalar output of design.md §4, in its order. The only list of result columns.
+inline constexpr std::array<ResultColumn, 17> result_columns = {{
+    {"f_gro", "1", "growth efficiency (N_lar - N_tar)/N_pro", &TaskResult::f_gro},
+    {"n_lar", "1", "particles in the largest fragment", &TaskResult::n_lar},
+    {"e_kin0_J", "J", "initial kinetic energy in the centre-of-mass frame", &TaskResult::e_kin0_J},
+    {"e_dis_c_J", "J", "energy dissipated by connection and disconnection", &TaskResult::e_dis_c_J},
+    {"e_dis_v_J", "J", "energy dissipated by viscous damping", &TaskResult::e_dis_v_J},
+    {"e_dis_roll_J", "J", "energy dissipated by rolling", &TaskResult::e_dis_roll_J},
+    {"e_dis_slide_J", "J", "energy dissipated by sliding", &TaskResult::e_dis_slide_J},
+    {"e_dis_twist_J", "J", "energy dissipated by twisting", &TaskResult::e_dis_twist_J},
+    {"e_dis_tot_J", "J", "total dissipated energy", &TaskResult::e_dis_tot_J},
+    {"energy_error_rel", "1", "|E(t_end) + E_dis - E(0)| / e_kin0_J",
+     &TaskResult::energy_error_rel},
+    {"n_con", "1", "contacts created during the run", &TaskResult::n_con},
+    {"n_cut", "1", "contacts broken during the run", &TaskResult::n_cut},
+    {"steps", "1", "integration steps", &TaskResult::steps},
+    {"t_end_s", "s", "simulated time at the end of the run", &TaskResult::t_end_s},
+    {"end_reason", "1",
+     "stop rule that ended the run (code; see attributes code_values/code_names)",
+     &TaskResult::end_reason},
+    {"wall_s", "s", "wall-clock time of the run", &TaskResult::wall_s},
+    {"threads", "1", "OpenMP threads used", &TaskResult::threads},
+}};
+
+/// The column called `name`, or nullptr.
+constexpr const ResultColumn* find_result_column(std::string_view name) {
+    for (const auto& column : result_columns) {
+        if (column.name == name) return &column;
+    }
+    return nullptr;
+}
+
+/// The value of `column` in `result` as a double (counts exactly up to 2^53; end_reason as
+/// its code). For tables and means; the store keeps the integer columns as integers.
+inline double column_value(const TaskResult& result, const ResultColumn& column) {
+    return std::visit(
+        [&](auto member) -> double {
+            using Value = std::remove_cvref_t<decltype(result.*member)>;
+            if constexpr (std::is_same_v<Value, EndReason>) {
+                return static_cast<double>(static_cast<std::int8_t>(result.*member));
+            } else {
+                return static_cast<double>(result.*member);
+            }
+        },
+        column.member);
+}
+
+/// A task's position on the campaign grid; every index counts from 0.
+struct TaskIndex {
+    int realization = 0;  ///< aggregate pair, [0, n_realizations)
+    int model = 0;        ///< contact model, [0, n_models)
+    int v = 0;            ///< collision velocity, [0, n_v)
+    int b = 0;            ///< impact parameter B², [0, n_b)
+
+    bool operator==(const TaskIndex&) const = default;
+};
+
+/** The shape of the task grid and the flattening of design.md §5:
+ *      task = ((realization·n_models + model)·n_v + v)·n_b + b,
+ *  so b varies fastest and all tasks of one realization are contiguous. */
+struct TaskGrid {
+    int n_realizations = 0;
+    int n_models = 0;
+    int n_v = 0;
+    int n_b = 0;
+
+    /// Number of tasks, n_realizations·n_models·n_v·n_b.
+    [[nodiscard]] constexpr std::int64_t n_tasks() const {
+        return std::int64_t{n_realizations} * n_models * n_v * n_b;
+    }
+
+    /// The task id of `index`. Throws std::out_of_range naming the index that is off the grid.
+    [[nodiscard]] std::int64_t flatten(const TaskIndex& index) const {
+        check_range("realization", index.realization, n_realizations);
+        check_range("model", index.model, n_models);
+        check_range("v", index.v, n_v);
+        check_range("b", index.b, n_b);
+        return ((std::int64_t{index.realization} * n_models + index.model) * n_v + index.v) * n_b +
+               index.b;
+    }
+
+    /// The inverse of flatten(). Throws std::out_of_range if `task` is not in [0, n_tasks()).
+    [[nodiscard]] TaskIndex unflatten(std::int64_t task) const {
+        if (task < 0 || task >= n_tasks()) {
+            throw std::out_of_range("task " + std::to_string(task) + " is not in [0, " +
+                                    std::to_string(n_tasks()) + ")");
+        }
+        TaskIndex index;
+        index.b = static_cast<int>(task % n_b);
+        task /= n_b;
+        index.v = static_cast<int>(task % n_v);
+        task /= n_v;
+        index.model = static_cast<int>(task % n_models);
+        index.realization = static_cast<int>(task / n_models);
+        return index;
+    }
+
+private:
+    static void check_range(const char* what, int value, int size) {
+        if (value < 0 || value >= size) {
+            throw std::out_of_range(std::string("task index ") + what + " = " +
+                                    std::to_string(value) + " is not in [0, " +
+                                    std::to_string(size) + ")");
+        }
+    }
+};
+
+}  // namespace dem::campaign
