@@ -66,11 +66,12 @@ TEST(TwoSphereHeadOn, RestitutionMatchesHysteresisEnergyAndConvergesWithTimeStep
 }
 
 TEST(TwoSphereHeadOn, SimulatedStickingVelocityConvergesToTheExactOne) {
-    // Same O(Δt) event-detection error as above; the stick/bounce boundary also depends on
-    // the phase of the step grid, so 3 % at 0.1 t_c and 1 % at 0.025 t_c.
+    // With the overshoot restored the hysteresis cycle books its exact energy; what is left
+    // is the Verlet error of the bounce and the phase of the step grid. Measured 5.9530 m/s at
+    // 0.1 t_c and 5.9545 at 0.025 t_c; bounds 0.5 % and 0.1 %.
     const double exact = exact_sticking_velocity();
-    EXPECT_NEAR(sticking_velocity(0.0, 0.1), exact, 0.03 * exact);
-    EXPECT_NEAR(sticking_velocity(0.0, 0.025), exact, 0.01 * exact);
+    EXPECT_NEAR(sticking_velocity(0.0, 0.1), exact, 0.005 * exact);
+    EXPECT_NEAR(sticking_velocity(0.0, 0.025), exact, 0.001 * exact);
 }
 
 TEST(TwoSphereHeadOn, ViscousDragRaisesStickingVelocityMonotonically) {
