@@ -30,6 +30,10 @@ dustdem_add_tier(physics ${CMAKE_CURRENT_SOURCE_DIR}/physics dustdem::engine)
 dustdem_add_tier(regression ${CMAKE_CURRENT_SOURCE_DIR}/regression dustdem::engine)
 dustdem_add_tier(long ${CMAKE_CURRENT_SOURCE_DIR}/physics/long dustdem::engine)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)
-    add_subdirectory(mpi)
-endif()
+# Tiers with their own CMakeLists: mpi (ranks), cli (runs the dustdem executable),
+# reduce (reducer and plots end to end).
+foreach(dir mpi cli reduce)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+        add_subdirectory(${dir})
+    endif()
+endforeach()
