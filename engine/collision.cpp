@@ -1,0 +1,214 @@
+#include "engine/collision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "engine/core/errors.hpp"
+#include "engine/core/random.hpp"
+#include "engine/outcome/fragments.hpp"
+#include "engine/setup/bpca.hpp"
+#include "engine/simulation.hpp"
+
+namespace dem {
+namespace {
+
+/// Steps between checks for the first inter-aggregate contact; t0 is then known to within
+/// this many steps (2 ns at 0.1 t_c, against run lengths of microseconds).
+constexpr std::int64_t touch_check_every = 50;
+/// The fragment history is sampled this many times per planned run length.
+constexpr double samples_per_run = 100.0;
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs(const Simulation& sim) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (const PairKey& k : sim.live_contacts()) pairs.emplace_back(k.lo, k.hi);
+    return pairs;
+}
+
+bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
+    // Ids follow storage order here: target 0 … N_tar−1, then projectile.
+    const auto& keys = sim.contacts().keys();
+    const auto& states = sim.contacts().states();
+    for (std::size_t e = 0; e < keys.size(); ++e) {
+        if (states[e].in_contact && keys[e].lo < n_tar && keys[e].hi >= n_tar) return true;
+    }
+    return false;
+}
+
+struct Sample {
+    double time;
+    std::size_t n_lar;
+    std::size_t n_fragments;
+};
+
+}  // namespace
+
+void EndRule::validate() const {
+    std::vector<std::string> problems;
+    auto bad = [&](const char* name, double v, const char* rule) {
+        std::ostringstream os;
+        os << "end." << name << " = " << v << " is not allowed: " << rule;
+        problems.push_back(os.str());
+    };
+    if (!(std::isfinite(c) && c > 0.0)) bad("c", c, "it must be finite and > 0");
+    if (!(std::isfinite(floor) && floor >= 0.0)) bad("floor", floor, "it must be finite and >= 0 s");
+    if (!(std::isfinite(extend) && extend > 0.0)) bad("extend", extend, "it must be finite and > 0");
+    if (max_extensions < 0) bad("max_extensions", max_extensions, "it must be >= 0");
+    if (!(std::isfinite(quiet_fraction) && quiet_fraction > 0.0 && quiet_fraction < 1.0))
+        bad("quiet_fraction", quiet_fraction, "it must lie in (0, 1)");
+    if (!problems.empty()) {
+        std::string msg = "invalid end rule:";
+        for (const auto& p : problems) msg += "\n  " + p;
+        throw ConfigError(msg);
+    }
+}
+
+std::string_view to_string(EndReason r) {
+    switch (r) {
+        case EndReason::Settled: return "settled";
+        case EndReason::SettledAfterExtension: return "settled_after_extension";
+        case EndReason::ExtensionCap: return "extension_cap";
+        case EndReason::Miss: return "miss";
+    }
+    return "unknown";
+}
+
+RealizationAggregates realization_aggregates(std::size_t n_tar, std::size_t n_pro,
+                                             std::uint64_t seed, std::uint64_t realization,
+                                             const MaterialConstants& material) {
+    RealizationAggregates a;
+    a.target = build_bpca(n_tar, derive_seed(seed, 3 * realization), material).positions;
+    a.projectile = build_bpca(n_pro, derive_seed(seed, 3 * realization + 1), material).positions;
+    a.rotations = realization_rotations(derive_seed(seed, 3 * realization + 2));
+    return a;
+}
+
+CollisionResult run_collision(const CollisionConfig& config, const RealizationAggregates& aggregates,
+                              CollisionObserver* observer) {
+    config.simulation.validate();
+    config.end.validate();
+    if (config.max_steps < 0 || !(std::isfinite(config.frame_interval) && config.frame_interval >= 0.0) ||
+        config.progress_every < 1) {
+        std::ostringstream os;
+        os << "invalid collision config: max_steps = " << config.max_steps
+           << " (must be >= 0), frame_interval = " << config.frame_interval
+           << " s (must be >= 0), progress_every = " << config.progress_every << " (must be >= 1)";
+        throw ConfigError(os.str());
+    }
+    const MaterialConstants constants = MaterialConstants::from(config.simulation.material);
+    CollisionParams params;
+    params.v_col = config.v_col;
+    params.b_off2 = config.b_off2;
+    params.target_rotation = aggregates.rotations.target;
+    params.projectile_rotation = aggregates.rotations.projectile;
+    CollisionSetup setup = setup_collision(aggregates.target, aggregates.projectile, constants, params);
+
+    const std::size_t n = setup.positions.size();
+    const std::size_t n_tar = setup.n_tar;
+    const std::vector<std::uint8_t> origin = setup.origin;
+    InitialState state;
+    state.position = std::move(setup.positions);
+    state.velocity = std::move(setup.velocities);
+    Simulation sim(config.simulation, std::move(state));
+
+    CollisionResult result;
+    result.n_tar = n_tar;
+    result.n_pro = setup.n_pro;
+    result.b_max = setup.b_max;
+    result.threads = sim.threads();
+    result.initial = sim.ledger();
+    result.e_kin0 = result.initial.kinetic();
+
+    const double dt = sim.time_step();
+    const double run_length = std::max(config.end.c * setup.b_max / config.v_col, config.end.floor);  // [s]
+    const double miss_deadline = setup.separation / config.v_col + run_length;  // [s]
+    const auto sample_every = std::max<std::int64_t>(1, static_cast<std::int64_t>(run_length / samples_per_run / dt));
+
+    bool touched = false;
+    double t0 = -1.0;
+    double t_end = miss_deadline;
+    int extensions = 0;
+    std::vector<Sample> samples;
+    double next_frame = 0.0;
+
+    auto emit_frame = [&]() {
+        const Fragments f = find_fragments(n, contact_pairs(sim));
+        observer->on_frame(Frame{sim.step_count(), sim.time(), sim.particles().position,
+                                 sim.particles().velocity, f.label, origin});
+    };
+    if (observer != nullptr && config.frame_interval > 0.0) {
+        emit_frame();
+        next_frame = config.frame_interval;
+    }
+
+    for (;;) {
+        if (config.max_steps > 0 && sim.step_count() >= config.max_steps) {
+            std::ostringstream os;
+            os << "step cap: " << config.max_steps << " steps (t = " << sim.time()
+               << " s) reached before the end rule (t_end = " << t_end << " s)";
+            throw SimulationError(os.str());
+        }
+        sim.step();
+        const std::int64_t k = sim.step_count();
+        if (!touched && k % touch_check_every == 0 && aggregates_touch(sim, n_tar)) {
+            touched = true;
+            t0 = sim.time();
+            t_end = t0 + run_length;
+        }
+        if (k % sample_every == 0) {
+            const Fragments f = find_fragments(n, contact_pairs(sim));
+            samples.push_back({sim.time(), f.largest, f.size.size()});
+        }
+        if (observer != nullptr) {
+            if (config.frame_interval > 0.0 && sim.time() >= next_frame) {
+                emit_frame();
+                next_frame += config.frame_interval;
+            }
+            if (k % config.progress_every == 0) {
+                const Fragments f = find_fragments(n, contact_pairs(sim));
+                observer->on_progress(CollisionProgress{k, sim.time(), t_end,
+                                                        sim.live_contact_count(), f.largest, touched});
+            }
+        }
+        if (sim.time() < t_end) continue;
+        if (!touched) {
+            result.end_reason = EndReason::Miss;
+            break;
+        }
+        // Quiet if N_lar and the fragment count did not change in the last part of the run.
+        const double quiet_from = t_end - config.end.quiet_fraction * (t_end - t0);
+        const Fragments now = find_fragments(n, contact_pairs(sim));
+        bool quiet = true;
+        for (const Sample& s : samples) {
+            if (s.time >= quiet_from && (s.n_lar != now.largest || s.n_fragments != now.size.size())) {
+                quiet = false;
+            }
+        }
+        if (quiet) {
+            result.end_reason = extensions == 0 ? EndReason::Settled : EndReason::SettledAfterExtension;
+            break;
+        }
+        if (extensions == config.end.max_extensions) {
+            result.end_reason = EndReason::ExtensionCap;
+            break;
+        }
+        ++extensions;
+        t_end += config.end.extend * (t_end - t0);
+    }
+    if (observer != nullptr && config.frame_interval > 0.0) emit_frame();
+
+    const Fragments f = find_fragments(n, contact_pairs(sim));
+    result.n_lar = f.largest;
+    result.f_gro = growth_efficiency(f.largest, n_tar, result.n_pro);
+    result.fragments = f.spectrum;
+    result.final = sim.ledger();
+    result.energy_error_rel = std::abs(result.final.total() - result.initial.total()) / result.e_kin0;
+    result.steps = sim.step_count();
+    result.t_end = sim.time();
+    result.t_first_contact = t0;
+    result.neighbor_rebuilds = sim.neighbor_rebuilds();
+    return result;
+}
+
+}  // namespace dem

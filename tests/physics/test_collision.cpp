@@ -1,0 +1,133 @@
+// run_collision: set-up, end rule and outcome of whole collisions (physics.md §7, §8, §10.7).
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "engine/collision.hpp"
+#include "engine/core/errors.hpp"
+
+namespace dem {
+namespace {
+
+const MaterialConstants ice = MaterialConstants::from(Material::ice());
+
+CollisionConfig config(bool friction, double v_col, double b_off2 = 0.0) {
+    CollisionConfig c;
+    c.simulation.friction = friction;
+    c.simulation.threads = 1;
+    c.v_col = v_col;
+    c.b_off2 = b_off2;
+    c.end.floor = 0.1e-6;  // short runs: the monomer pair settles within nanoseconds
+    return c;
+}
+
+TEST(Collision, TwoMonomersStickBelowAndBounceAboveTheStickingVelocity) {
+    // physics.md §2.6: v_stick = 5.955 m/s for the head-on pair.
+    const RealizationAggregates pair = realization_aggregates(1, 1, 1, 0, ice);
+    const CollisionResult stick = run_collision(config(false, 5.0), pair);
+    EXPECT_EQ(stick.n_lar, 2u);
+    EXPECT_EQ(stick.f_gro, 1.0);
+    const CollisionResult bounce = run_collision(config(false, 10.0), pair);
+    EXPECT_EQ(bounce.n_lar, 1u);
+    EXPECT_EQ(bounce.f_gro, 0.0);
+    EXPECT_EQ(bounce.final.connections, 1);
+    EXPECT_EQ(bounce.final.disconnections, 1);
+    ASSERT_EQ(bounce.fragments.size(), 1u);
+    EXPECT_EQ(bounce.fragments[0], (std::pair<std::size_t, std::size_t>{1, 2}));
+}
+
+class SmallAggregates : public ::testing::TestWithParam<std::pair<bool, double>> {};
+
+TEST_P(SmallAggregates, OutcomeIsConsistentAndTheEndRuleIsReported) {
+    const auto [friction, b_off2] = GetParam();
+    const RealizationAggregates agg = realization_aggregates(60, 60, 3, 0, ice);
+    CollisionConfig c = config(friction, 30.0, b_off2);
+    c.simulation.clamp_dissipation = ClampDissipation::PlasticWork;
+    const CollisionResult r = run_collision(c, agg);
+    std::size_t total = 0;
+    for (const auto& [size, count] : r.fragments) total += size * count;
+    EXPECT_EQ(total, 120u) << "the spectrum accounts for every particle";
+    EXPECT_EQ(r.fragments.back().first, r.n_lar);
+    EXPECT_NEAR(r.f_gro, (static_cast<double>(r.n_lar) - 60.0) / 60.0, 1e-15);
+    EXPECT_GE(r.t_first_contact, 0.0) << "the aggregates touch";
+    // t_end ≥ t0 + max(C b_max/v, floor) whatever rule ended the run.
+    const double planned = std::max(5.0 * r.b_max / 30.0, c.end.floor);
+    EXPECT_GE(r.t_end, r.t_first_contact + planned - 1e-12);
+    EXPECT_LE(r.t_end, r.t_first_contact + planned * 2.25 + 1e-9) << "at most two 50 % extensions";
+    // Ledger closes to the integrator's error (physics.md §3.5; plastic-work booking, see
+    // tests/physics/test_energy_identity.cpp for the measured order of convergence).
+    EXPECT_LT(r.energy_error_rel, 2e-3);
+    EXPECT_NEAR(r.e_kin0, 0.5 * 30.0 * ice.mass * 30.0 * 30.0, 1e-9 * r.e_kin0)
+        << "E_imp = ½ μ v², μ = N_tar N_pro/N_tot m1";
+    EXPECT_NE(to_string(r.end_reason), "miss");
+}
+
+INSTANTIATE_TEST_SUITE_P(FrictionAndOffset, SmallAggregates,
+                         ::testing::Values(std::pair{true, 0.0}, std::pair{false, 0.0},
+                                           std::pair{true, 0.5}));
+
+TEST(Collision, SameInputsGiveBitwiseEqualResultsForOneAndTwoThreads) {
+    const RealizationAggregates agg = realization_aggregates(40, 40, 5, 0, ice);
+    CollisionConfig one = config(true, 20.0, 0.25);
+    CollisionConfig two = one;
+    two.simulation.threads = 2;
+    const CollisionResult a = run_collision(one, agg);
+    const CollisionResult b = run_collision(two, agg);
+    EXPECT_EQ(a.f_gro, b.f_gro);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.final.dissipated_connection, b.final.dissipated_connection);
+    EXPECT_EQ(a.final.dissipated_rolling, b.final.dissipated_rolling);
+    EXPECT_EQ(a.fragments, b.fragments);
+}
+
+TEST(Collision, StepCapFailsTheRunWithAMessage) {
+    const RealizationAggregates agg = realization_aggregates(10, 10, 1, 0, ice);
+    CollisionConfig c = config(false, 20.0);
+    c.max_steps = 5;
+    try {
+        run_collision(c, agg);
+        FAIL() << "expected SimulationError";
+    } catch (const SimulationError& e) {
+        EXPECT_NE(std::string(e.what()).find("step cap: 5 steps"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Collision, BadInputsAreRejectedBeforeRunning) {
+    const RealizationAggregates agg = realization_aggregates(5, 5, 1, 0, ice);
+    CollisionConfig c = config(false, -1.0);
+    EXPECT_THROW(run_collision(c, agg), ConfigError);
+    c = config(false, 10.0, 1.5);
+    EXPECT_THROW(run_collision(c, agg), ConfigError);
+    c = config(false, 10.0);
+    c.end.max_extensions = -1;
+    EXPECT_THROW(run_collision(c, agg), ConfigError);
+}
+
+struct FrameCounter : CollisionObserver {
+    std::vector<double> times;
+    std::size_t particles = 0;
+    void on_frame(const Frame& f) override {
+        times.push_back(f.time);
+        particles = f.position.size();
+        EXPECT_EQ(f.fragment.size(), f.position.size());
+        EXPECT_EQ(f.origin.size(), f.position.size());
+    }
+};
+
+TEST(Collision, FramesArriveAtTheRequestedInterval) {
+    const RealizationAggregates agg = realization_aggregates(10, 10, 1, 0, ice);
+    CollisionConfig c = config(false, 30.0);
+    c.frame_interval = 20e-9;
+    FrameCounter frames;
+    const CollisionResult r = run_collision(c, agg, &frames);
+    ASSERT_GE(frames.times.size(), 3u);
+    EXPECT_EQ(frames.times.front(), 0.0);
+    EXPECT_EQ(frames.particles, 20u);
+    for (std::size_t k = 1; k + 1 < frames.times.size(); ++k) {
+        EXPECT_NEAR(frames.times[k], static_cast<double>(k) * c.frame_interval, 2 * 2e-11) << k;
+    }
+    EXPECT_EQ(frames.times.back(), r.t_end) << "a last frame at the end";
+}
+
+}  // namespace
+}  // namespace dem
