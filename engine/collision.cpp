@@ -27,7 +27,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs(const Simulat
 }
 
 bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
-    // Ids follow storage order here: target 0 … N_tar−1, then projectile.
+    // Ids are the set-up order: target 0 … N_tar−1, then projectile.
     const auto& keys = sim.contacts().keys();
     const auto& states = sim.contacts().states();
     for (std::size_t e = 0; e < keys.size(); ++e) {
@@ -132,10 +132,16 @@ CollisionResult run_collision(const CollisionConfig& config, const RealizationAg
     std::vector<Sample> samples;
     double next_frame = 0.0;
 
+    std::vector<Vec3> frame_position(n), frame_velocity(n);
     auto emit_frame = [&]() {
         const Fragments f = find_fragments(n, contact_pairs(sim));
-        observer->on_frame(Frame{sim.step_count(), sim.time(), sim.particles().position,
-                                 sim.particles().velocity, f.label, origin});
+        const Particles& p = sim.particles();
+        for (std::size_t k = 0; k < n; ++k) {
+            frame_position[p.id[k]] = p.position[k];
+            frame_velocity[p.id[k]] = p.velocity[k];
+        }
+        observer->on_frame(Frame{sim.step_count(), sim.time(), frame_position, frame_velocity,
+                                 f.label, origin});
     };
     if (observer != nullptr && config.frame_interval > 0.0) {
         emit_frame();

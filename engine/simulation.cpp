@@ -66,6 +66,33 @@ void validate_state(const InitialState& s) {
     }
 }
 
+/// Storage order by the Morton code of each particle's cell (edge `cell` [m]), ties by index.
+std::vector<std::size_t> morton_order(const std::vector<Vec3>& x, double cell) {
+    Vec3 lo = x[0];
+    for (const Vec3& p : x) lo = lo.cwiseMin(p);
+    auto spread = [](std::uint64_t v) {  // 21 bits → every third bit of 63
+        v &= 0x1fffffULL;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::size_t>> keyed(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        const Vec3 c = ((x[k] - lo) / cell).cwiseMin(2097151.0);
+        keyed[k] = {spread(static_cast<std::uint64_t>(c.x())) |
+                        spread(static_cast<std::uint64_t>(c.y())) << 1 |
+                        spread(static_cast<std::uint64_t>(c.z())) << 2,
+                    k};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<std::size_t> order(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) order[k] = keyed[k].second;
+    return order;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SimulationConfig& config, InitialState state)
@@ -82,14 +109,16 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     neighbor_cutoff_ = 2.0 * r1 + constants_.critical_compression + skin;
     half_skin2_ = 0.25 * skin * skin;
 
+    // Store particles in Morton (Z-curve) order of their cells, so that contact partners sit
+    // close in memory; results do not depend on storage order (tests/physics/test_invariance).
+    const std::vector<std::size_t> order = morton_order(state.position, 2.0 * r1);
     particles_.resize(n);
-    particles_.position = std::move(state.position);
-    if (!state.velocity.empty()) particles_.velocity = std::move(state.velocity);
-    if (!state.angular_velocity.empty()) particles_.angular_velocity = std::move(state.angular_velocity);
-    if (state.id.empty()) {
-        for (std::size_t k = 0; k < n; ++k) particles_.id[k] = static_cast<ParticleId>(k);
-    } else {
-        particles_.id = std::move(state.id);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t from = order[k];
+        particles_.position[k] = state.position[from];
+        if (!state.velocity.empty()) particles_.velocity[k] = state.velocity[from];
+        if (!state.angular_velocity.empty()) particles_.angular_velocity[k] = state.angular_velocity[from];
+        particles_.id[k] = state.id.empty() ? static_cast<ParticleId>(from) : state.id[from];
     }
     index_of_id_.resize(n);
     for (std::size_t k = 0; k < n; ++k) index_of_id_[particles_.id[k]] = static_cast<std::uint32_t>(k);
@@ -289,7 +318,7 @@ void Simulation::step() {
         if (!frictionless) {
             Vec3& omega = particles_.angular_velocity[p];
             omega += h_over_i * particles_.torque[p];
-            rotation_[p] = rotation_matrix(dt * omega);
+            rotation_[p] = cayley_rotation(dt * omega);
         }
         if (!finite(particles_.position[p])) first_bad = std::min(first_bad, p);
         max_move2 = std::max(max_move2, (particles_.position[p] - position_at_rebuild_[p]).squaredNorm());

@@ -50,7 +50,8 @@ struct InitialState {
 
 class Simulation {
 public:
-    /// Validates config and state (ConfigError naming the problem). Pairs with centre distance
+    /// Validates config and state (ConfigError naming the problem). Particles are then stored
+    /// in an order of the simulation's choosing (spatial locality). Pairs with centre distance
     /// ≤ 2 r1 start in contact, with zero spring displacements; they are not counted in N_con.
     Simulation(const SimulationConfig& config, InitialState state);
 
@@ -74,7 +75,10 @@ public:
     std::vector<PairKey> live_contacts() const;
     std::size_t live_contact_count() const { return table_.count_in_contact(); }
 
+    /// Particles in storage order (which the simulation chooses; use id or index_of()).
     const Particles& particles() const { return particles_; }
+    /// Storage index of particle `id`.
+    std::uint32_t index_of(ParticleId id) const { return index_of_id_[id]; }
     const ContactTable& contacts() const { return table_; }
     const MaterialConstants& constants() const { return constants_; }
     const ContactModel& model() const { return model_; }

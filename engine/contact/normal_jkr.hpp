@@ -23,11 +23,29 @@
  */
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "engine/contact/material.hpp"
 
 namespace dem {
+
+namespace detail {
+/// Real cube root to within 1 ulp or so, cheaper than std::cbrt: an exponent-division first
+/// guess (relative error < 4 %) and three Halley steps y ← y (y³ + 2x)/(2y³ + x), each
+/// cubing the relative error (4e-2 → 6e-5 → 2e-13 → round-off).
+inline double cube_root(double x) {
+    const double a = std::abs(x);
+    if (a == 0.0 || !std::isfinite(a)) return x;
+    double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) / 3 + 0x2A9F7893782DA1CEULL);
+    for (int k = 0; k < 3; ++k) {
+        const double y3 = y * y * y;
+        y *= (y3 + 2.0 * a) / (2.0 * y3 + a);
+    }
+    return std::copysign(y, x);
+}
+}  // namespace detail
 
 struct NormalJkr {
     double radius;              ///< r1 [m]
@@ -42,13 +60,14 @@ struct NormalJkr {
     }
 
     /// x = sqrt(a/a0) for dimensionless compression q = δ/δ0 ≥ −(9/16)^(1/3) [1].
-    /// Rounding just below the limit is clamped to it (Δ ≥ 0).
+    /// Rounding just below the limit is clamped to it (Δ ≥ 0, inner root ≥ 0).
     static double sqrt_contact_ratio(double q) {
         const double disc = std::max(0.0, 1.0 / 1296.0 + q * q * q / 729.0);  // Δ [1]
         const double root = std::sqrt(disc);
-        const double y = std::cbrt(1.0 / 36.0 + root) + std::cbrt(1.0 / 36.0 - root);
+        const double y = detail::cube_root(1.0 / 36.0 + root) + detail::cube_root(1.0 / 36.0 - root);
         const double s = std::sqrt(2.0 * y);
-        return 0.5 * (s + std::sqrt(-2.0 * y + 4.0 / (3.0 * s)));
+        // −2y + 4/(3s) → 0 at q_min, where rounding can make it a tiny negative number.
+        return 0.5 * (s + std::sqrt(std::max(0.0, -2.0 * y + 4.0 / (3.0 * s))));
     }
 
     /// x = sqrt(a/a0) at compression δ [m] (δ ≥ −δ_c).

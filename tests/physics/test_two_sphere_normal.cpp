@@ -109,10 +109,10 @@ TEST(TwoSphereNormalOscillation, SmallAmplitudePeriodMatchesLinearisedJkr) {
     Simulation sim(ice_config(true), test::two_spheres(d0, 0.0));
     double last_crossing = -1.0, first_crossing = -1.0;
     int crossings = 0;
-    double previous = sim.particles().velocity[0].x();
+    double previous = sim.particles().velocity[sim.index_of(0)].x();
     while (crossings < 21) {
         sim.step();
-        const double now = sim.particles().velocity[0].x();
+        const double now = sim.particles().velocity[sim.index_of(0)].x();
         if (previous < 0.0 && now >= 0.0) {  // upward zero crossing of v, interpolated
             const double t = sim.time() - sim.time_step() * now / (now - previous);
             if (first_crossing < 0.0) first_crossing = t;

@@ -50,7 +50,7 @@ inline HeadOn head_on(const SimulationConfig& config, double v_col, double max_t
         if (touched && live == 0) break;
     }
     const auto& v = sim.particles().velocity;
-    const double v_sep = (v[1] - v[0]).x();
+    const double v_sep = (v[sim.index_of(1)] - v[sim.index_of(0)]).x();
     return {sim.live_contact_count() > 0, v_sep / v_col};
 }
 

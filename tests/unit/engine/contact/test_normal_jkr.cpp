@@ -25,6 +25,25 @@ TEST(NormalJkr, ContactRadiusInversionMatchesReferenceTable) {
     }
 }
 
+TEST(Regression, InversionIsFiniteAtAndJustAboveTheBreakingPoint) {
+    // A cube root rounded differently from std::cbrt made −2y + 4/(3s) a tiny negative number
+    // at q_min, and the contact force NaN, in a BPCA run (found while optimising).
+    for (double q = q_min; q < q_min + 1e-9; q = std::nextafter(q, 1.0) + 1e-13) {
+        const double x = NormalJkr::sqrt_contact_ratio(q);
+        ASSERT_TRUE(std::isfinite(x)) << "q = " << q;
+        ASSERT_NEAR(x, 0.550321, 1e-4) << "q = " << q;
+    }
+    EXPECT_TRUE(std::isfinite(NormalJkr::sqrt_contact_ratio(q_min * (1 + 1e-15)))) << "below q_min";
+}
+
+TEST(NormalJkr, CubeRootAgreesWithTheLibraryToAFewUlps) {
+    for (double x = -5.0; x < 5.0; x += 0.0137) {
+        EXPECT_NEAR(detail::cube_root(x), std::cbrt(x), 1e-15 * std::abs(std::cbrt(x))) << x;
+    }
+    EXPECT_EQ(detail::cube_root(0.0), 0.0);
+    EXPECT_NEAR(detail::cube_root(1e-300), 1e-100, 1e-115);
+}
+
 TEST(NormalJkr, InversionSolvesTheQuarticToRoundOff) {
     // 3x⁴ − 2x − q = 0 residual; 1e-12 is a few ulps of the largest term at q = 100.
     for (double q = q_min; q < 100.0; q += 0.37) {
