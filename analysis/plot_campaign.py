@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The figures of Arakawa et al. 2023 (A&A 670, L21) from a dustdem campaign file.
 
-Usage: /usr/bin/python3 analysis/plot_campaign.py FILE.h5 --out DIR [--snapshots S.h5]
+Usage: /usr/bin/python3 analysis/plot_campaign.py FILE.h5 --out DIR [--snapshots S.h5] [--dpi D]
 
 Reads the campaign file of design.md §5 with h5py and writes one PNG and one PDF per figure
 into DIR:
@@ -284,7 +284,7 @@ def _panels(n, sharex=True):
 
 def _save(fig, out_dir, name):
     for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out_dir, f"{name}.{ext}"), dpi=150)
+        fig.savefig(os.path.join(out_dir, f"{name}.{ext}"))  # dpi: rcParams, set by --dpi
     plt.close(fig)
     print(f"plot_campaign: wrote {name}.png, {name}.pdf", file=sys.stderr)
 
@@ -539,7 +539,13 @@ def main(argv=None):
     parser.add_argument("--snapshots", metavar="S.h5",
                         help="snapshot file of one collision for fig1 (/frames/<k> with "
                         "position_m, origin and attribute time_s)")
+    parser.add_argument("--dpi", metavar="D", type=float, default=150.0,
+                        help="resolution of the PNG files and of rasterized parts of the PDFs "
+                        "[dots per inch] (default 150; tests use less)")
     args = parser.parse_args(argv)
+    if not (args.dpi > 0 and math.isfinite(args.dpi)):
+        parser.error(f"--dpi = {args.dpi:g} is not allowed: it must be a number > 0")
+    matplotlib.rcParams["savefig.dpi"] = args.dpi
 
     try:
         os.makedirs(args.out, exist_ok=True)

@@ -1331,7 +1331,7 @@ void CampaignStore::write_reduced(const ReducedTables& tables) {
     write_table("n_cum_sizes", {static_cast<hsize_t>(n_sizes)}, H5T_STD_I64LE, H5T_NATIVE_INT64,
                 tables.n_cum_sizes.data(), unit::one, "fragment sizes of n_cum_mean's last axis");
     write_doubles("n_cum_mean", {m, v, static_cast<hsize_t>(n_sizes)}, tables.n_cum_mean, unit::one,
-                  "<N_cum>: mean cumulative number of fragments per size");
+                  "<N_cum(<=N)>: particles in fragments of at most N particles, B^2 mean");
     for (const auto& table : tables.tables) {
         write_doubles(table.name, {m, v}, table.values, table.unit, "");
     }

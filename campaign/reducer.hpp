@@ -1,0 +1,148 @@
+#pragma once
+/** The reduction of a campaign file (design.md §2 `dustdem reduce`, §5 /reduced; physics.md
+ *  §8.3–§8.7 and §10.8): the B_off²-averaged tables a campaign is run for, computed from the
+ *  done tasks by the pure functions of analysis/ and written to /reduced.
+ *
+ *  Definitions (A is any per-task scalar, r a realization, w_b the trapezoid weights in B²,
+ *  1/24 at the ends and 1/12 inside on the paper's 13-point grid):
+ *
+ *      ⟨A⟩_r(model, v) = Σ_b w_b A(r, model, v, b),     ⟨A⟩ = (1/n_real) Σ_r ⟨A⟩_r
+ *
+ *  - f_gro_mean = ⟨f_gro⟩; f_gro_stderr = s/sqrt(n_real) of the ⟨f_gro⟩_r (0 with one
+ *    realization); f_gro_plain_mean: the same with weight 1/n_b each, reported beside it.
+ *  - v_fra_m_s: the v_fra OF THE REALIZATION-MEAN CURVE ⟨f_gro⟩(v_col), i.e. the point where
+ *    the curve that fig2 draws crosses zero (log-linear interpolation at the first + → − sign
+ *    change, analysis/threshold.hpp). v_fra_stderr_m_s: the standard error s/sqrt(k) of the
+ *    v_fra of the k realizations whose own curve has a crossing (realizations.hpp). It is 0
+ *    with one realization, and NaN when v_fra is NaN or, with several realizations, fewer
+ *    than two of them have a crossing (one value gives no spread). Why the mean curve and
+ *    not the mean of per-realization values: the definition "v at which ⟨f_gro⟩ = 0" averages
+ *    f_gro, not v_fra; the mean curve uses every realization (the per-realization mean is
+ *    conditional on a crossing and drops the rest); and the reported point lies on the
+ *    plotted curve. With one realization the two agree.
+ *  - n_cum_mean = ⟨N_cum(≤N)⟩ at the common sizes (analysis/spectra.hpp: every fragment size
+ *    seen in a done task, plus N_tot).
+ *  - tables: "<column>_mean" = ⟨A⟩ for each column of reduced_table_columns (E_dis by
+ *    mechanism, E_kin0, N_con, N_cut), with the column's unit.
+ *
+ *  Partial campaigns. Only tasks with /tasks/status = done count; a pending, running or
+ *  failed task is missing whatever its result row holds. A (model, v) column with a missing
+ *  (realization, B²) task is NaN in every table (never a partial average), and so is a
+ *  v_fra whose curve has a NaN at or before its crossing.
+ *
+ *  The text outputs (the printed table, the CSV files, the JSON) are pure functions of a
+ *  Reduction, so that they are tested without files; `dustdem reduce` (campaign/cli/reduce.cpp)
+ *  writes them. NaN is "—" in the table, "nan" in CSV and null in JSON.
+ */
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/store.hpp"
+#include "campaign/task.hpp"
+
+namespace dem::campaign {
+
+/// The /results columns whose B²-averaged table is written as /reduced/<column>_mean.
+inline constexpr std::array<std::string_view, 9> reduced_table_columns = {
+    "e_kin0_J",      "e_dis_c_J",   "e_dis_v_J", "e_dis_roll_J", "e_dis_slide_J",
+    "e_dis_twist_J", "e_dis_tot_J", "n_con",     "n_cut"};
+
+/// Everything `dustdem reduce` computes, plus what it reports about missing tasks.
+struct Reduction {
+    std::vector<std::string> model_names;  ///< [n_models]
+    std::vector<double> v_col_m_s;         ///< [n_v] collision velocities [m s^-1]
+    std::vector<double> b_off2;            ///< [n_b] B_off² grid [1]
+    int n_realizations = 1;                ///< independent aggregate pairs
+    std::int64_t n_tot = 0;                ///< particles per collision, N_tar + N_pro
+
+    ReducedTables tables;  ///< exactly what is written to /reduced (see the file comment)
+
+    /// [n_models·n_v] (model slowest): 1 where every (realization, B²) task is done.
+    std::vector<std::uint8_t> complete;
+    /// [n_models][n_realizations] v_fra of each realization's ⟨f_gro⟩ curve, NaN = none
+    /// [m s^-1].
+    std::vector<std::vector<double>> v_fra_per_realization_m_s;
+
+    /// Task counts by status, indexed by the status code (pending, running, done, failed).
+    std::array<std::int64_t, 4> status_counts{};
+    std::vector<std::int64_t> missing_tasks;  ///< ids of the tasks not done, ascending
+
+    [[nodiscard]] std::size_t n_models() const { return model_names.size(); }
+    [[nodiscard]] std::size_t n_v() const { return v_col_m_s.size(); }
+    [[nodiscard]] std::int64_t n_tasks() const;
+    /// The /reduced table called `name`, or nullptr.
+    [[nodiscard]] const NamedTable* table(std::string_view name) const;
+};
+
+/**
+ * Computes the reduction of a campaign from its layout, task statuses and result rows
+ * (CampaignStore::read_layout/read_status/read_results). Pure: no I/O.
+ *
+ * @param layout   the campaign's grid; precondition: layout.validate() passes
+ * @param status   /tasks/status, one per task
+ * @param results  /results, one row per task; rows of tasks that are not done are ignored
+ * @return         the tables and the missing-task report
+ * @throws std::invalid_argument if the sizes disagree with the layout, the B² grid is not
+ *         from 0 to 1, the v grid is not strictly increasing, or a done task's fragments do
+ *         not add up to N_tot (the message names the task)
+ */
+Reduction reduce(const StoreLayout& layout, std::span<const TaskStatus> status,
+                 const ResultTable& results);
+
+/**
+ * Reads a store, reduces it and replaces its /reduced group with the result (the rest of
+ * the file is not touched, so reducing again is harmless).
+ *
+ * @param store  a campaign file open in CampaignStore::Mode::Reduce
+ * @return       the reduction that was written
+ * @throws dem::IoError if reading or writing fails, std::invalid_argument as reduce()
+ */
+Reduction reduce_store(CampaignStore& store);
+
+/**
+ * The human-readable summary `dustdem reduce` prints on stdout: one row per v_col, one
+ * column per model with ⟨f_gro⟩ (± its standard error when there are several realizations),
+ * a row of v_fra per model (± stderr likewise), and a footer stating the definitions. NaN
+ * is shown as "—".
+ *
+ * @param reduction  the reduction
+ * @param title      first line, e.g. the campaign file's name
+ */
+std::string format_table(const Reduction& reduction, std::string_view title);
+
+/**
+ * What is missing, for stderr: counts by status, the ids of the missing tasks as ranges,
+ * and per model the v_col whose columns are therefore NaN. Empty if every task is done.
+ *
+ * @param max_ranges  at most this many id ranges are listed, then "… (k more)"
+ */
+std::string missing_report(const Reduction& reduction, std::size_t max_ranges = 20);
+
+/** The CSV files of `dustdem reduce --csv DIR`. Each starts with one header line whose
+ *  column names carry their units in brackets, "[1]" for pure numbers, e.g.
+ *  "model,v_col [m/s],f_gro_mean [1]"; then one row per record; NaN is "nan". */
+/// f_gro.csv: model, v_col, f_gro_mean, f_gro_stderr, f_gro_plain_mean, complete (0/1).
+std::string f_gro_csv(const Reduction& reduction);
+/// v_fra.csv: model, v_fra, v_fra_stderr, realizations with a crossing, realizations.
+std::string v_fra_csv(const Reduction& reduction);
+/// n_cum.csv: model, v_col, N, n_cum_mean (long format, N fastest).
+std::string n_cum_csv(const Reduction& reduction);
+/// energies.csv: model, v_col, then one column per <column>_mean table.
+std::string energies_csv(const Reduction& reduction);
+
+/**
+ * Everything as one JSON document (`dustdem reduce --json F`): the grid, the task counts
+ * and missing task ids, the completeness mask, every /reduced table (as nested arrays
+ * [model][v] and [model][v][size]), the per-realization v_fra and the definitions used.
+ * NaN values are null.
+ */
+nlohmann::json to_json(const Reduction& reduction);
+
+}  // namespace dem::campaign
