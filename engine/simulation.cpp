@@ -20,6 +20,11 @@ constexpr std::size_t chunk_size = 2048;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
+/// A vector within round-off of unit length (a unit vector after an orthogonal rotation)
+/// brought back to unit length without a square root: n (3 − |n|²)/2 is the first Newton
+/// step for 1/|n|, exact to O((|n|² − 1)²) ≈ 1e-32.
+Vec3 unit_again(const Vec3& n) { return (0.5 * (3.0 - n.squaredNorm())) * n; }
+
 void validate_state(const InitialState& s) {
     const std::size_t n = s.position.size();
     std::vector<std::string> problems;
@@ -102,6 +107,12 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
                                 config.clamp_dissipation)),
       dt_(config.time_step_tc * constants_.time_unit),
       threads_(config.threads > 0 ? config.threads : omp_get_max_threads()) {
+    // Fork/join costs more than the work below a few thousand particles per thread; the
+    // thread count never changes results, so small systems use fewer threads.
+    if (config.particles_per_thread > 0) {
+        const auto useful = static_cast<int>(state.position.size() / config.particles_per_thread);
+        threads_ = std::max(1, std::min(threads_, useful));
+    }
     validate_state(state);
     const std::size_t n = state.position.size();
     const double r1 = constants_.input.radius;
@@ -183,8 +194,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                 const std::uint32_t i = lo[e];
                 const std::uint32_t j = hi[e];
                 if (rotate_pointers && s.in_contact) {
-                    s.pointer_lo = (rotation_[i] * s.pointer_lo).normalized();
-                    s.pointer_hi = (rotation_[j] * s.pointer_hi).normalized();
+                    s.pointer_lo = unit_again(rotation_[i] * s.pointer_lo);
+                    s.pointer_hi = unit_again(rotation_[j] * s.pointer_hi);
                 }
                 PairMotion motion{x[i] - x[j], v[i] - v[j],
                                   frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};

@@ -86,6 +86,8 @@ public:
     double time_step() const { return dt_; }            ///< Δt [s]
     double time() const { return time_; }               ///< t [s]
     std::int64_t step_count() const { return steps_; }  ///< steps done [1]
+    /// OpenMP threads used: config.threads (or the OpenMP default), at most one per
+    /// config.particles_per_thread particles.
     int threads() const { return threads_; }
     std::int64_t neighbor_rebuilds() const { return rebuilds_; }
     Progress progress() const;

@@ -28,6 +28,8 @@ void SimulationConfig::validate() const {
     if (!(std::isfinite(skin) && skin > 0.0 && skin <= 2.0))
         bad("skin", skin, " r1", "the neighbour skin must lie in (0, 2] r1");
     if (threads < 0) bad("threads", threads, "", "it must be >= 0 (0 = OpenMP default)");
+    if (particles_per_thread < 0)
+        bad("particles_per_thread", static_cast<double>(particles_per_thread), "", "it must be >= 0");
     if (rebuild_interval < 0)
         bad("rebuild_interval", static_cast<double>(rebuild_interval), " steps", "it must be >= 0");
     if (!problems.empty()) {

@@ -24,7 +24,12 @@ struct SimulationConfig {
     /// have no O(Δt) bias from late detection; the ledger closes either way. If false, the
     /// potential at the detected δ is booked (physics.md §10.9 read literally).
     bool restore_event_overshoot = true;
-    int threads = 0;                      ///< OpenMP threads; 0 = the OpenMP default
+    /// OpenMP threads at most; 0 = the OpenMP default. Small systems use fewer, see below;
+    /// results do not depend on the thread count.
+    int threads = 0;
+    /// At most one thread per this many particles [1] (fork/join overhead dominates below);
+    /// 0 = no limit (tests of thread invariance use it on small systems).
+    std::int64_t particles_per_thread = 2048;
     /// Rebuild the neighbour list at least every this many steps [1]; 0 = only when some
     /// particle moved more than half the skin (for tests: 1 = every step).
     std::int64_t rebuild_interval = 0;

@@ -132,7 +132,7 @@ inline double pointer_springs_energy(const ContactModel& m, const Vec3& n_i, con
  * the force over a path whose potential the ledger books, so contact events cost only the
  * integrator's smooth O(Δt²) error instead of an O(Δt) energy error per event.
  */
-inline ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double dt,
+[[gnu::always_inline]] inline ContactForces evaluate(const ContactModel& m, const PairMotion& motion, double dt,
                        ContactState& s, ContactTally& tally) {
     ContactForces out;
     const NormalJkr& jkr = m.normal;

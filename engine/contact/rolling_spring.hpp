@@ -14,6 +14,8 @@
  *            doi:10.1086/514332.
  */
 
+#include <cmath>
+
 #include "engine/contact/material.hpp"
 #include "engine/contact/pointer.hpp"
 #include "engine/core/vec3.hpp"
@@ -42,8 +44,9 @@ struct RollingSpring {
     /// the overshoot |ξ| − ξ_crit [m] (0: no clamp).
     double clamp(Vec3& n_i, Vec3& n_j) const {
         const Vec3 xi = displacement(n_i, n_j);
-        const double x = xi.norm();
-        if (x <= critical_displacement) return 0.0;
+        const double x2 = xi.squaredNorm();
+        if (x2 <= critical_displacement * critical_displacement) return 0.0;
+        const double x = std::sqrt(x2);
         const Vec3 c = (1.0 - critical_displacement / x) * xi;  // excess [m]
         const double s = 1.0 / (2.0 * reduced_radius);           // 1/r1
         n_i = shifted_pointer(n_i, c, s);

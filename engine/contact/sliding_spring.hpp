@@ -16,6 +16,8 @@
  *            doi:10.1086/514332.
  */
 
+#include <cmath>
+
 #include "engine/contact/material.hpp"
 #include "engine/contact/pointer.hpp"
 #include "engine/core/vec3.hpp"
@@ -47,8 +49,9 @@ struct SlidingSpring {
     /// the overshoot |ζ| − ζ_crit [m] (0: no clamp).
     double clamp(Vec3& n_i, Vec3& n_j, const Vec3& n_c) const {
         const Vec3 zeta = displacement(n_i, n_j, n_c);
-        const double z = zeta.norm();
-        if (z <= critical_displacement) return 0.0;
+        const double z2 = zeta.squaredNorm();
+        if (z2 <= critical_displacement * critical_displacement) return 0.0;
+        const double z = std::sqrt(z2);
         const Vec3 c = (1.0 - critical_displacement / z) * zeta;  // excess [m]
         const double s = 1.0 / (2.0 * radius);
         n_i = shifted_pointer(n_i, c, s);

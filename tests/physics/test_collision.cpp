@@ -71,8 +71,10 @@ TEST(Collision, SameInputsGiveBitwiseEqualResultsForOneAndTwoThreads) {
     CollisionConfig one = config(true, 20.0, 0.25);
     CollisionConfig two = one;
     two.simulation.threads = 2;
+    two.simulation.particles_per_thread = 0;  // 80 particles: force the second thread
     const CollisionResult a = run_collision(one, agg);
     const CollisionResult b = run_collision(two, agg);
+    EXPECT_EQ(b.threads, 2) << "the second thread must be used";
     EXPECT_EQ(a.f_gro, b.f_gro);
     EXPECT_EQ(a.steps, b.steps);
     EXPECT_EQ(a.final.dissipated_connection, b.final.dissipated_connection);

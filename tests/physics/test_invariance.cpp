@@ -25,6 +25,9 @@ struct Final {
 
 Final run(const SimulationConfig& config, InitialState state) {
     Simulation sim(config, std::move(state));
+    if (config.threads > 0) {
+        EXPECT_EQ(sim.threads(), config.threads) << "the thread count must bite";
+    }
     sim.run(steps);
     const auto& p = sim.particles();
     Final f{std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()),
@@ -84,6 +87,7 @@ TEST(Invariance, OneAndTwoThreadsGiveBitwiseEqualResults) {
         auto one = test::ice_config(friction, 6e-12);
         auto two = one;
         two.threads = 2;
+        two.particles_per_thread = 0;  // 240 particles: force the second thread
         expect_bitwise_equal(run(one, oblique()), run(two, oblique()), "threads");
     }
 }
