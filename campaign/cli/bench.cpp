@@ -1,0 +1,207 @@
+// `dustdem bench [--n-tot N] [--steps K] [--model NAME] [--threads T]` (design.md §2, §6):
+// time the engine's step loop on a real BPCA collision.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <iostream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/cli/args.hpp"
+#include "campaign/result_json.hpp"
+#include "engine/collision.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/setup/bpca.hpp"
+#include "engine/setup/collision_setup.hpp"
+#include "engine/simulation.hpp"
+
+namespace dem::campaign {
+namespace {
+
+constexpr std::uint64_t bench_seed = 1;     ///< realization 0 of seed 1
+constexpr double bench_v_col = 10.0;        ///< [m s^-1]
+constexpr double bench_b_off2 = 0.0;        ///< head-on [1]
+constexpr std::int64_t contact_check_every = 50;  ///< steps between first-contact checks [1]
+/// The approach covers the initial gap of 0.5 r1 = 50 nm at 10 m/s in ~5 ns, i.e. a few
+/// hundred steps of 19 ps; far more than that means something is wrong [1].
+constexpr std::int64_t max_approach_steps = 200'000;
+constexpr std::int64_t max_threads = 1024;
+constexpr double progress_every_s = 10.0;  ///< [s]
+
+const CommandSpec& bench_spec() {
+    static const CommandSpec spec{
+        "dustdem bench",
+        "[--n-tot N] [--steps K] [--model NAME] [--threads T]",
+        "Times the engine on a real collision: the two BPCA aggregates of realization 0 of\n"
+        "seed 1 (N/2 ice monomers each), set up head-on (B_off^2 = 0) at v_col = 10 m/s, are\n"
+        "stepped until the first target-projectile contact (checked every 50 steps); then K\n"
+        "steps of the step loop alone are timed with a steady clock (set-up, the approach and\n"
+        "the contact counting are not timed). Prints JSON {model, n_tot, steps, threads,\n"
+        "contacts_mean, particle_steps_per_s, ns_per_contact_step, wall_s}: contacts_mean is\n"
+        "the mean number of live contacts after each timed step, particle_steps_per_s =\n"
+        "N K / wall_s, ns_per_contact_step = 1e9 wall_s / (contacts_mean K).",
+        {},
+        {
+            {"n-tot", "N", "total monomers, even, >= 2 (default 20000)"},
+            {"steps", "K", "timed steps, 1 .. 1000000000 (default 2000)"},
+            {"model", "NAME", "contact model (default frictional_tvis0): " + model_preset_names()},
+            {"threads", "T", "OpenMP threads, 0 .. 1024 (default 0 = OpenMP default)"},
+        }};
+    return spec;
+}
+
+int bench_main(std::span<char*> args) {
+    const CommandSpec& spec = bench_spec();
+    const ParsedArgs parsed = parse_args(args, spec);
+    if (parsed.help) {
+        std::cout << help_text(spec);
+        return 0;
+    }
+    std::vector<std::string> problems;
+    auto collect = [&](auto&& check) {
+        try {
+            check();
+        } catch (const UsageError& e) {
+            problems.emplace_back(e.what());
+        }
+    };
+    std::int64_t n_tot = 20000;
+    std::int64_t steps = 2000;
+    std::int64_t threads = 0;
+    std::string model = "frictional_tvis0";
+    const auto max_n_tot = static_cast<std::int64_t>(2 * max_bpca_particles);
+    collect([&] {
+        n_tot = parsed.integer("n-tot").value_or(n_tot);
+        require(n_tot >= 2 && n_tot % 2 == 0 && n_tot <= max_n_tot, "n-tot",
+                parsed.text("n-tot").value_or(""),
+                "N_tot must be an even integer in [2, " + std::to_string(max_n_tot) + "]");
+    });
+    collect([&] {
+        steps = parsed.integer("steps").value_or(steps);
+        require(steps >= 1 && steps <= 1'000'000'000, "steps", parsed.text("steps").value_or(""),
+                "it must be an integer in [1, 1000000000]");
+    });
+    collect([&] {
+        threads = parsed.integer("threads").value_or(threads);
+        require(threads >= 0 && threads <= max_threads, "threads",
+                parsed.text("threads").value_or(""),
+                "it must be an integer in [0, " + std::to_string(max_threads) +
+                    "] (0 = OpenMP default)");
+    });
+    model = parsed.text("model").value_or(model);
+    const ModelPreset* preset = find_model_preset(model);
+    collect([&] {
+        require(preset != nullptr, "model", model, "use one of " + model_preset_names());
+    });
+    if (!problems.empty()) {
+        if (problems.size() == 1) throw UsageError(problems.front());
+        std::string message = std::to_string(problems.size()) + " problems:";
+        for (const auto& problem : problems) message += "\n  " + problem;
+        throw UsageError(message);
+    }
+
+    SimulationConfig config;
+    config.friction = preset->friction;
+    config.viscoelastic_time = preset->t_vis_ps * 1e-12;  // ps → s
+    config.threads = static_cast<int>(threads);
+    const MaterialConstants constants = MaterialConstants::from(config.material);
+    const auto n_tar = static_cast<std::size_t>(n_tot / 2);
+    const auto n_pro = static_cast<std::size_t>(n_tot) - n_tar;
+    const RealizationAggregates aggregates =
+        realization_aggregates(n_tar, n_pro, bench_seed, 0, constants);
+    CollisionParams params;
+    params.v_col = bench_v_col;
+    params.b_off2 = bench_b_off2;
+    params.target_rotation = aggregates.rotations.target;
+    params.projectile_rotation = aggregates.rotations.projectile;
+    CollisionSetup setup = setup_collision(aggregates.target, aggregates.projectile, constants,
+                                           params);
+    InitialState state;
+    state.position = std::move(setup.positions);
+    state.velocity = std::move(setup.velocities);
+    Simulation sim(config, std::move(state));
+
+    // Ids are storage order, target first: an inter-aggregate contact has lo < N_tar <= hi.
+    const auto touched = [n_tar](const Simulation& s) {
+        const std::vector<PairKey> contacts = s.live_contacts();
+        return std::any_of(contacts.begin(), contacts.end(), [n_tar](const PairKey& key) {
+            return static_cast<std::size_t>(key.lo) < n_tar &&
+                   static_cast<std::size_t>(key.hi) >= n_tar;
+        });
+    };
+    if (!sim.run_until(touched, contact_check_every, max_approach_steps)) {
+        throw SimulationError("no target-projectile contact after " +
+                              std::to_string(sim.step_count()) + " steps (t = " +
+                              std::to_string(sim.time() * 1e9) + " ns)");
+    }
+
+    using Clock = std::chrono::steady_clock;
+    Clock::duration stepping{};
+    double contacts_sum = 0.0;
+    Clock::time_point last_report = Clock::now();
+    std::int64_t last_report_step = 0;
+    for (std::int64_t k = 0; k < steps; ++k) {
+        const Clock::time_point before = Clock::now();
+        sim.step();
+        stepping += Clock::now() - before;
+        contacts_sum += static_cast<double>(sim.live_contact_count());
+        if (k % 50 == 49) {
+            const Clock::time_point now = Clock::now();
+            const double since = std::chrono::duration<double>(now - last_report).count();
+            if (since >= progress_every_s) {
+                std::cerr << "bench: step " << k + 1 << " / " << steps << ", "
+                          << static_cast<double>(k + 1 - last_report_step) / since
+                          << " steps/s\n";
+                last_report = now;
+                last_report_step = k + 1;
+            }
+        }
+    }
+    const double wall_s = std::chrono::duration<double>(stepping).count();
+    const double contacts_mean = contacts_sum / static_cast<double>(steps);
+    const double k_steps = static_cast<double>(steps);
+
+    nlohmann::ordered_json j;
+    j["model"] = model;
+    j["n_tot"] = n_tot;
+    j["steps"] = steps;
+    j["threads"] = sim.threads();
+    j["contacts_mean"] = contacts_mean;
+    j["particle_steps_per_s"] = static_cast<double>(n_tot) * k_steps / wall_s;
+    j["ns_per_contact_step"] = contacts_mean > 0.0 ? 1e9 * wall_s / (contacts_mean * k_steps) : 0.0;
+    j["wall_s"] = wall_s;
+    std::cout << json_text(j) << std::flush;
+    return 0;
+}
+
+}  // namespace
+
+int run_bench(std::span<char*> args) {
+    const std::string name = bench_spec().name;
+    auto report = [&](std::string_view message) {
+        if (!message.starts_with(name)) std::cerr << name << ": ";
+        std::cerr << message << '\n';
+    };
+    try {
+        return bench_main(args);
+    } catch (const UsageError& e) {
+        report(e.what());
+        return 2;
+    } catch (const ConfigError& e) {
+        report(e.what());
+        return 2;
+    } catch (const SimulationError& e) {
+        report(std::string("the simulation failed: ") + e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        report(std::string("failed: ") + e.what());
+        return 1;
+    }
+}
+
+}  // namespace dem::campaign

@@ -1,0 +1,153 @@
+#include "campaign/result_json.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <type_traits>
+#include <variant>
+
+#include "engine/core/errors.hpp"
+
+namespace dem::campaign {
+
+std::string model_preset_names() {
+    std::string names;
+    for (const auto& preset : model_presets) {
+        if (!names.empty()) names += ", ";
+        names += preset.name;
+    }
+    return names;
+}
+
+TaskResult task_result(const CollisionResult& result, double wall_s) {
+    const EnergyLedger& end = result.final;
+    TaskResult row;
+    row.f_gro = result.f_gro;
+    row.n_lar = static_cast<std::int64_t>(result.n_lar);
+    row.e_kin0_J = result.e_kin0;
+    row.e_dis_c_J = end.dissipated_connection;
+    row.e_dis_v_J = end.dissipated_viscous;
+    row.e_dis_roll_J = end.dissipated_rolling;
+    row.e_dis_slide_J = end.dissipated_sliding;
+    row.e_dis_twist_J = end.dissipated_twisting;
+    row.e_dis_tot_J = end.dissipated();
+    row.energy_error_rel = result.energy_error_rel;
+    row.n_con = end.connections;
+    row.n_cut = end.disconnections;
+    row.steps = result.steps;
+    row.t_end_s = result.t_end;
+    row.end_reason =
+        end_reason_from_name(dem::to_string(result.end_reason)).value_or(EndReason::NotRecorded);
+    row.wall_s = wall_s;
+    row.threads = result.threads;
+    row.fragments.reserve(result.fragments.size());
+    for (const auto& [size, count] : result.fragments) {
+        row.fragments.emplace_back(static_cast<std::int64_t>(size),
+                                   static_cast<std::int64_t>(count));
+    }
+    return row;
+}
+
+nlohmann::ordered_json inputs_json(const CollisionInputs& inputs) {
+    nlohmann::ordered_json j;
+    j["model"] = inputs.model;
+    j["friction"] = inputs.friction;
+    j["t_vis_ps"] = inputs.t_vis_ps;
+    j["v_col_m_s"] = inputs.v_col_m_s;
+    j["b_off2"] = inputs.b_off2;
+    j["n_tot"] = inputs.n_tot;
+    j["n_tar"] = inputs.n_tar;
+    j["n_pro"] = inputs.n_pro;
+    j["seed"] = inputs.seed;
+    return j;
+}
+
+nlohmann::ordered_json result_json(const CollisionInputs& inputs, const TaskResult& result,
+                                   std::string_view end_reason) {
+    nlohmann::ordered_json j = inputs_json(inputs);
+    for (const ResultColumn& column : result_columns) {
+        const std::string key(column.name);
+        std::visit(
+            [&](auto member) {
+                using Value = std::remove_cvref_t<decltype(result.*member)>;
+                if constexpr (std::is_same_v<Value, EndReason>) {
+                    j[key] = std::string(end_reason);
+                } else {
+                    j[key] = result.*member;  // nlohmann writes NaN and ±inf as null
+                }
+            },
+            column.member);
+        if (column.name == "n_lar") {
+            nlohmann::ordered_json spectrum = nlohmann::ordered_json::array();
+            for (const auto& [size, count] : result.fragments) spectrum.push_back({size, count});
+            j["fragments"] = std::move(spectrum);
+        }
+    }
+    return j;
+}
+
+nlohmann::ordered_json result_json(const CollisionInputs& inputs, const CollisionResult& result,
+                                   double wall_s) {
+    return result_json(inputs, task_result(result, wall_s), dem::to_string(result.end_reason));
+}
+
+std::string json_text(const nlohmann::ordered_json& j) {
+    if (!j.is_object() || j.empty()) return j.dump() + "\n";
+    std::string text = "{\n";
+    bool first = true;
+    for (const auto& [key, value] : j.items()) {
+        if (!first) text += ",\n";
+        first = false;
+        text += "  " + nlohmann::ordered_json(key).dump() + ": " + value.dump();
+    }
+    text += "\n}\n";
+    return text;
+}
+
+void write_file_atomically(const std::string& path, std::string_view text) {
+    const std::string temporary = path + ".partial-" + std::to_string(getpid());
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) throw IoError("cannot create '" + temporary + "' (writing '" + path + "')");
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        out.close();
+        if (!out) {
+            std::error_code ignored;
+            std::filesystem::remove(temporary, ignored);
+            throw IoError("cannot write '" + temporary + "' (writing '" + path + "')");
+        }
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+        const std::string reason = error.message();
+        std::filesystem::remove(temporary, error);
+        throw IoError("cannot rename '" + temporary + "' to '" + path + "': " + reason);
+    }
+}
+
+std::optional<std::string> output_path_problem(const std::string& path) {
+    namespace fs = std::filesystem;
+    // Built by appending: g++ 12 gives a false -Wrestrict for "literal" + std::string here.
+    auto quoted = [](const std::string& before, const std::string& name, const char* after) {
+        std::string text = before;
+        text.append("'").append(name).append("'").append(after);
+        return text;
+    };
+    if (path.empty()) return std::string("the path is empty");
+    std::error_code error;
+    if (fs::is_directory(path, error)) return quoted("", path, " is a folder, not a file");
+    fs::path folder = fs::path(path).parent_path();
+    if (folder.empty()) folder = ".";
+    if (!fs::exists(folder, error)) {
+        return quoted("the folder ", folder.string(), " does not exist");
+    }
+    if (!fs::is_directory(folder, error)) return quoted("", folder.string(), " is not a folder");
+    if (access(folder.c_str(), W_OK | X_OK) != 0) {
+        return quoted("the folder ", folder.string(), " is not writable");
+    }
+    return std::nullopt;
+}
+
+}  // namespace dem::campaign

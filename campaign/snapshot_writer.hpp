@@ -1,0 +1,113 @@
+#pragma once
+/**
+ * Snapshots of one collision: an HDF5 file of frames plus an XDMF file beside it that
+ * ParaView (5.11: "Xdmf3 Reader" or "XDMF Reader") opens as a time series of point clouds.
+ *
+ * S.h5 (serial HDF5; readable by h5py):
+ *   /                  attrs format = "dustdem-snapshots", schema_version = 1, n_tar, n_pro,
+ *                      radius_m (monomer radius r1), description (free text, e.g. the inputs)
+ *   /particle_id       [N] uint32, units "1": 0 … N−1, the Polyvertex connectivity (without it
+ *                      ParaView 5.11's XDMF readers make points but no cells, which the
+ *                      Surface and Points representations do not draw)
+ *   /frames/<k>        k = 000000, 000001, ... in time order; attrs time_s [s], step [1]
+ *     position_m       [N, 3] float64, units "m"
+ *     velocity_m_s     [N, 3] float64, units "m s^-1"
+ *     fragment         [N] uint32, units "1": fragment label at that instant
+ *     origin           [N] uint8, units "1": 0 target, 1 projectile
+ *   Rows are particle ids: target 0 … N_tar−1, then the projectile.
+ * S.xdmf: XDMF 3, a Temporal Collection with one Uniform grid per frame (Time = time_s;
+ *   Polyvertex topology of N one-point cells over /particle_id; XYZ geometry = position_m;
+ *   node attributes velocity_m_s (Vector), fragment and origin (Scalar)), naming the HDF5
+ *   datasets by the .h5 file's name relative to the .xdmf. ParaView 5.11 reads every frame
+ *   with its Xdmf3 and XDMF readers (in a pvpython script, give the .xdmf with a folder:
+ *   for a bare "s.xdmf" the Xdmf3 reader looks for "s.xdmfs.h5"). The .xdmf is rewritten
+ *   (temporary file + rename) after every frame, so it is valid, listing every frame on
+ *   disk, even if the run stops half-way; the .h5 is flushed after every frame for the same
+ *   reason.
+ */
+
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "campaign/hdf5_handle.hpp"
+#include "engine/collision.hpp"
+
+namespace dem::campaign {
+
+/// Small serial-HDF5 helpers shared by the snapshot and aggregate files. Every failure throws
+/// dem::IoError naming the call, the object and the file.
+namespace serial_h5 {
+
+/// Creates (or truncates) `path` with the default (sec2) driver and no file locking, so a
+/// viewer may read the file while it is written. Needs no MPI_Init.
+FileHandle create_file(const std::string& path);
+/// A variable-length UTF-8 string attribute `name` = `value` on `object_id`.
+void write_string_attribute(hid_t object_id, const char* name, std::string_view value,
+                            const std::string& file, std::string_view object);
+/// A scalar float64 attribute.
+void write_double_attribute(hid_t object_id, const char* name, double value,
+                            const std::string& file, std::string_view object);
+/// A scalar int64 attribute.
+void write_int64_attribute(hid_t object_id, const char* name, std::int64_t value,
+                           const std::string& file, std::string_view object);
+/// Creates dataset `name` under `parent` with shape `dims` and file type `file_type`, writes
+/// `data` (memory type `memory_type`, row-major) and adds the `units` attribute.
+void write_dataset(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
+                   std::initializer_list<hsize_t> dims, const void* data, std::string_view units,
+                   const std::string& file, std::string_view object);
+
+}  // namespace serial_h5
+
+/// What the snapshot file records besides the frames.
+struct SnapshotInfo {
+    std::size_t n_tar = 0;    ///< target particles (ids 0 … n_tar−1) [1]
+    std::size_t n_pro = 0;    ///< projectile particles [1]
+    double radius_m = 0.0;    ///< monomer radius r1 [m]
+    std::string description;  ///< stored as the root attribute `description`
+};
+
+/// Writes the frames an engine run hands to on_frame (see the file comment).
+class SnapshotWriter : public CollisionObserver {
+public:
+    /** Creates (truncating) `h5_path` and writes an XDMF file with no frames at
+     *  xdmf_path_for(h5_path). Throws dem::IoError if either cannot be written. */
+    SnapshotWriter(std::string h5_path, SnapshotInfo info);
+
+    /// Appends /frames/<k>, flushes the file and rewrites the XDMF. Throws dem::IoError if
+    /// the frame does not have n_tar + n_pro particles or a write fails.
+    void on_frame(const Frame& frame) override;
+
+    /// Closes the HDF5 file (throws dem::IoError if that fails). The destructor closes too,
+    /// silently.
+    void close();
+
+    std::size_t frame_count() const { return frames_.size(); }
+    const std::string& h5_path() const { return h5_path_; }
+    const std::string& xdmf_path() const { return xdmf_path_; }
+
+    /// "<path without .h5>.xdmf" ("<path>.xdmf" if it does not end in .h5).
+    static std::string xdmf_path_for(const std::string& h5_path);
+    /// The group name of frame k: k zero-padded to six digits ("000042").
+    static std::string frame_name(std::size_t k);
+
+private:
+    struct FrameRecord {
+        double time;         ///< [s]
+        std::int64_t step;   ///< [1]
+    };
+    void write_xdmf() const;
+
+    std::string h5_path_;
+    std::string xdmf_path_;
+    SnapshotInfo info_;
+    FileHandle file_;
+    GroupHandle frames_group_;
+    std::vector<FrameRecord> frames_;
+    std::vector<double> buffer_;  ///< [N·3] staging for positions and velocities
+};
+
+}  // namespace dem::campaign

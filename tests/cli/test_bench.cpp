@@ -1,0 +1,53 @@
+// `dustdem bench`: the JSON of design.md §2 on a small collision, and bad flags.
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_runner.hpp"
+
+namespace dem::cli_test {
+namespace {
+
+class Bench : public CliTest {};
+
+TEST_F(Bench, PrintsTimingsOfASmallCollision) {
+    const auto r = dustdem("bench --n-tot 200 --steps 30 --threads 1 --model frictionless_tvis0");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::ordered_json::parse(r.out);
+    for (const char* key : {"n_tot", "steps", "threads", "contacts_mean", "particle_steps_per_s",
+                            "ns_per_contact_step", "wall_s"}) {
+        EXPECT_TRUE(j.contains(key)) << key;
+    }
+    EXPECT_EQ(j["n_tot"].get<int>(), 200);
+    EXPECT_EQ(j["steps"].get<int>(), 30);
+    EXPECT_EQ(j["threads"].get<int>(), 1);
+    // Two trees of 99 bonds each plus at least the first target–projectile contact.
+    EXPECT_GE(j["contacts_mean"].get<double>(), 198.0);
+    const double wall = j["wall_s"].get<double>();
+    ASSERT_GT(wall, 0.0);
+    EXPECT_NEAR(j["particle_steps_per_s"].get<double>(), 200.0 * 30.0 / wall,
+                1e-9 * 200.0 * 30.0 / wall);
+    EXPECT_NEAR(j["ns_per_contact_step"].get<double>(),
+                1e9 * wall / (j["contacts_mean"].get<double>() * 30.0), 1e-6);
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Bench, BadFlagsAreExit2) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"--steps 0", "--steps = 0"},
+        {"--n-tot 7", "--n-tot = 7"},
+        {"--model nope", "--model = nope"},
+        {"--threads 2000", "--threads = 2000"},
+    };
+    for (const auto& [args, message] : cases) {
+        const auto r = dustdem("bench " + args);
+        EXPECT_EQ(r.exit_code, 2) << args;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    }
+}
+
+}  // namespace
+}  // namespace dem::cli_test

@@ -1,0 +1,157 @@
+// result_json: CollisionResult → the design.md §4 object, and the small file helpers.
+
+#include "campaign/result_json.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/errors.hpp"
+
+namespace dem::campaign {
+namespace {
+
+CollisionResult sample_result() {
+    CollisionResult r;
+    r.f_gro = 0.25;
+    r.n_lar = 5;
+    r.n_tar = 4;
+    r.n_pro = 4;
+    r.fragments = {{1, 3}, {5, 1}};
+    r.e_kin0 = 1e-15;
+    r.final.dissipated_connection = 1e-16;
+    r.final.dissipated_viscous = 2e-16;
+    r.final.dissipated_rolling = 3e-17;
+    r.final.dissipated_sliding = 4e-17;
+    r.final.dissipated_twisting = 5e-18;
+    r.final.connections = 12;
+    r.final.disconnections = 9;
+    r.energy_error_rel = 1e-4;
+    r.steps = 4321;
+    r.t_end = 1.5e-6;
+    r.end_reason = dem::EndReason::ExtensionCap;
+    r.threads = 2;
+    return r;
+}
+
+CollisionInputs sample_inputs() {
+    return {"frictional_tvis6", true, 6.0, 12.5, 0.25, 8, 4, 4, 99};
+}
+
+TEST(ResultJson, KeysAreThoseOfDesignSection4InOrder) {
+    const auto j = result_json(sample_inputs(), sample_result(), 3.5);
+    const std::vector<std::string> expected = {
+        "model", "friction", "t_vis_ps", "v_col_m_s", "b_off2", "n_tot", "n_tar", "n_pro",
+        "seed", "f_gro", "n_lar", "fragments", "e_kin0_J", "e_dis_c_J", "e_dis_v_J",
+        "e_dis_roll_J", "e_dis_slide_J", "e_dis_twist_J", "e_dis_tot_J", "energy_error_rel",
+        "n_con", "n_cut", "steps", "t_end_s", "end_reason", "wall_s", "threads"};
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : j.items()) keys.push_back(key);
+    EXPECT_EQ(keys, expected);
+}
+
+TEST(ResultJson, ValuesComeFromTheResultAndTheFinalLedger) {
+    const auto j = result_json(sample_inputs(), sample_result(), 3.5);
+    EXPECT_EQ(j["model"], "frictional_tvis6");
+    EXPECT_EQ(j["seed"].get<int>(), 99);
+    EXPECT_EQ(j["v_col_m_s"].get<double>(), 12.5);
+    EXPECT_EQ(j["f_gro"].get<double>(), 0.25);
+    EXPECT_EQ(j["n_lar"].get<int>(), 5);
+    EXPECT_EQ(j["fragments"], nlohmann::ordered_json::parse("[[1, 3], [5, 1]]"));
+    EXPECT_EQ(j["e_dis_v_J"].get<double>(), 2e-16);
+    EXPECT_DOUBLE_EQ(j["e_dis_tot_J"].get<double>(), 1e-16 + 2e-16 + 3e-17 + 4e-17 + 5e-18);
+    EXPECT_EQ(j["n_con"].get<int>(), 12);
+    EXPECT_EQ(j["n_cut"].get<int>(), 9);
+    EXPECT_EQ(j["steps"].get<int>(), 4321);
+    EXPECT_EQ(j["end_reason"], "extension_cap");
+    EXPECT_EQ(j["wall_s"].get<double>(), 3.5);
+    EXPECT_EQ(j["threads"].get<int>(), 2);
+}
+
+TEST(ResultJson, EndReasonIsTheEngineName) {
+    CollisionResult r = sample_result();
+    for (const auto reason : {dem::EndReason::Settled, dem::EndReason::SettledAfterExtension,
+                              dem::EndReason::ExtensionCap, dem::EndReason::Miss}) {
+        r.end_reason = reason;
+        EXPECT_EQ(result_json(sample_inputs(), r, 1.0)["end_reason"],
+                  std::string(dem::to_string(reason)));
+    }
+}
+
+TEST(ResultJson, TaskResultKeepsEveryEngineEndReasonByName) {
+    CollisionResult r = sample_result();
+    for (const auto reason : {dem::EndReason::Settled, dem::EndReason::SettledAfterExtension,
+                              dem::EndReason::ExtensionCap, dem::EndReason::Miss}) {
+        r.end_reason = reason;
+        const TaskResult row = task_result(r, 1.0);
+        EXPECT_NE(row.end_reason, EndReason::NotRecorded) << dem::to_string(reason);
+        EXPECT_EQ(end_reason_name(row.end_reason), dem::to_string(reason));
+    }
+    const TaskResult row = task_result(sample_result(), 3.5);
+    EXPECT_EQ(row.wall_s, 3.5);
+    EXPECT_EQ(row.n_con, 12);
+    EXPECT_EQ(row.fragments, (std::vector<std::pair<std::int64_t, std::int64_t>>{{1, 3}, {5, 1}}));
+}
+
+TEST(ResultJson, NonFiniteValuesBecomeNull) {
+    CollisionResult r = sample_result();
+    r.energy_error_rel = std::numeric_limits<double>::quiet_NaN();
+    const std::string text = json_text(result_json(sample_inputs(), r, 1.0));
+    EXPECT_NE(text.find("\"energy_error_rel\": null"), std::string::npos) << text;
+    EXPECT_TRUE(nlohmann::json::parse(text)["energy_error_rel"].is_null());
+}
+
+TEST(ResultJson, TextHasOneKeyPerLineAndParsesBack) {
+    const auto j = result_json(sample_inputs(), sample_result(), 3.5);
+    const std::string text = json_text(j);
+    EXPECT_EQ(nlohmann::ordered_json::parse(text), j);
+    EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
+              j.size() + 2);
+    EXPECT_NE(text.find("\"fragments\": [[1,3],[5,1]]"), std::string::npos) << text;
+}
+
+TEST(ResultJson, ModelPresetsMatchDesignSection2) {
+    ASSERT_NE(find_model_preset("frictionless_tvis6"), nullptr);
+    EXPECT_FALSE(find_model_preset("frictionless_tvis6")->friction);
+    EXPECT_EQ(find_model_preset("frictionless_tvis6")->t_vis_ps, 6.0);
+    EXPECT_TRUE(find_model_preset("frictional_tvis0")->friction);
+    EXPECT_EQ(find_model_preset("frictional"), nullptr);
+    EXPECT_EQ(model_preset_names(),
+              "frictional_tvis0, frictional_tvis6, frictionless_tvis0, frictionless_tvis6");
+}
+
+TEST(ResultFiles, WriteFileAtomicallyLeavesOnlyTheFile) {
+    namespace fs = std::filesystem;
+    const fs::path folder =
+        fs::temp_directory_path() / ("dustdem-result-json-" + std::to_string(getpid()));
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const std::string path = (folder / "r.json").string();
+    write_file_atomically(path, "first\n");
+    write_file_atomically(path, "second\n");
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str(), "second\n");
+    EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+    EXPECT_THROW(write_file_atomically((folder / "no" / "r.json").string(), "x"), dem::IoError);
+
+    EXPECT_FALSE(output_path_problem(path).has_value());
+    EXPECT_NE(output_path_problem((folder / "no" / "r.json").string())->find("does not exist"),
+              std::string::npos);
+    EXPECT_NE(output_path_problem(folder.string())->find("is a folder"), std::string::npos);
+    EXPECT_TRUE(output_path_problem("").has_value());
+    EXPECT_FALSE(output_path_problem("relative.json").has_value());
+    fs::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace dem::campaign
