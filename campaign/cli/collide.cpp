@@ -51,7 +51,9 @@ const CommandSpec& collide_spec() {
         "to the working folder) plus \"material\" ({\"preset\": \"ice\", \"radius_m\", ...}),\n"
         "\"time_step_tc\" (0.1) and \"end\" ({\"c\": 5, \"floor_us\": 1, \"extend\": 0.5,\n"
         "\"max_extensions\": 2}) and \"max_steps\" (a step cap: a run that needs more fails with\n"
-        "exit 1; 0 = none). Flags override the file; unknown keys are rejected.\n"
+        "exit 1; 0 = none), \"clamp_dissipation\" (\"exact_drop\", physics.md 10.9, or\n"
+        "\"plastic_work\"; see engine/contact/README.md) and \"restore_event_overshoot\" (true).\n"
+        "Flags override the file; unknown keys are rejected.\n"
         "Snapshots: S.h5 gets /frames/<k> every DT (default 0.4 us) and S.xdmf beside it opens\n"
         "in ParaView as a time series. wall_s in the result times the run itself (set-up,\n"
         "stepping, analysis), not the building of the aggregates. Progress goes to stderr.\n"
@@ -99,6 +101,8 @@ struct CollideRequest {
     double time_step_tc = 0.1;  ///< Δt / t_c [1]
     EndRule end;
     std::int64_t max_steps = 0;  ///< step cap, 0 = none [1]
+    ClampDissipation clamp_dissipation = ClampDissipation::ExactDrop;  ///< SimulationConfig's
+    bool restore_event_overshoot = true;                               ///< SimulationConfig's
 };
 
 /// Collects problems so that one run reports every bad setting at once.
@@ -208,6 +212,20 @@ void apply_config(const std::string& path, CollideRequest& request, Problems& pr
             } else {
                 request.time_step_tc = value.get<double>();
             }
+        } else if (key == "clamp_dissipation") {
+            const auto c = value.is_string() ? clamp_dissipation_from_name(value.get<std::string>())
+                                             : std::nullopt;
+            if (!c) {
+                bad_type(key, value, "it must be \"exact_drop\" (physics.md §10.9) or \"plastic_work\"");
+            } else {
+                request.clamp_dissipation = *c;
+            }
+        } else if (key == "restore_event_overshoot") {
+            if (!value.is_boolean()) {
+                bad_type(key, value, "it must be true or false");
+            } else {
+                request.restore_event_overshoot = value.get<bool>();
+            }
         } else if (key == "max_steps") {
             Setting<std::int64_t> cap;
             integer(key, value, cap);
@@ -258,7 +276,7 @@ void apply_config(const std::string& path, CollideRequest& request, Problems& pr
             problems.add("unknown key \"" + key + "\" in " + path +
                          "; allowed: model, friction, t_vis_ps, v_col, b_off2, n_tot, seed, "
                          "threads, out, snapshots, snapshot_every_us, material, time_step_tc, end, "
-                         "max_steps");
+                         "max_steps, clamp_dissipation, restore_event_overshoot");
         }
     }
 }
@@ -376,6 +394,8 @@ CollideJob resolve(const CollideRequest& r, Problems& problems) {
     // A bad T_vis is reported above; 0 keeps sim.validate() from reporting it again.
     sim.viscoelastic_time = std::isfinite(t_vis_ps) && t_vis_ps >= 0.0 ? t_vis_ps * 1e-12 : 0.0;
     sim.time_step_tc = r.time_step_tc;
+    sim.clamp_dissipation = r.clamp_dissipation;
+    sim.restore_event_overshoot = r.restore_event_overshoot;
     sim.threads = static_cast<int>(std::clamp<std::int64_t>(r.threads.value, 0, max_threads));
     job.config.v_col = r.v_col.value;
     job.config.b_off2 = r.b_off2.value;

@@ -7,6 +7,16 @@
 
 namespace dem {
 
+std::string_view to_string(ClampDissipation c) {
+    return c == ClampDissipation::ExactDrop ? "exact_drop" : "plastic_work";
+}
+
+std::optional<ClampDissipation> clamp_dissipation_from_name(std::string_view name) {
+    if (name == "exact_drop") return ClampDissipation::ExactDrop;
+    if (name == "plastic_work") return ClampDissipation::PlasticWork;
+    return std::nullopt;
+}
+
 ContactModel ContactModel::make(const MaterialConstants& c, bool friction,
                                 double viscoelastic_time, ClampDissipation clamp_dissipation) {
     if (!(std::isfinite(viscoelastic_time) && viscoelastic_time >= 0.0)) {

@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 
 #include "engine/contact/damping_viscous.hpp"
 #include "engine/contact/material.hpp"
@@ -43,6 +44,11 @@ namespace dem {
 
 /// How a clamp's dissipation is booked (see the ledger conventions above).
 enum class ClampDissipation { ExactDrop, PlasticWork };
+
+/// "exact_drop" / "plastic_work", the names used in configs.
+std::string_view to_string(ClampDissipation c);
+/// The inverse of to_string; nullopt for an unknown name.
+std::optional<ClampDissipation> clamp_dissipation_from_name(std::string_view name);
 
 struct ContactModel {
     NormalJkr normal;
