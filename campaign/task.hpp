@@ -44,6 +44,8 @@ enum class EndReason : std::int8_t {
     NotRecorded = -1,  ///< no result written for the task (the file's fill value)
     Settled = 0,       ///< N_lar and the fragment count did not change in the last 20 % of the run
     ExtensionCap = 1,  ///< still changing after the last allowed extension (`max_extensions`)
+    SettledAfterExtension = 2,  ///< quiet, but only after one or more extensions
+    Miss = 3,                   ///< the aggregates never touched before the miss deadline
 };
 
 /// One row of the end-reason name table.
@@ -52,11 +54,15 @@ struct EndReasonName {
     std::string_view name;
 };
 
-/// Every end reason with its name, in code order.
-inline constexpr std::array<EndReasonName, 3> end_reason_table = {{
+/// Every end reason with its name, in code order. The names are those of the engine's
+/// dem::to_string(dem::EndReason) (engine/collision.hpp), so the `collide` JSON and the
+/// campaign file agree; every engine reason has a row here.
+inline constexpr std::array<EndReasonName, 5> end_reason_table = {{
     {EndReason::NotRecorded, "not_recorded"},
     {EndReason::Settled, "settled"},
     {EndReason::ExtensionCap, "extension_cap"},
+    {EndReason::SettledAfterExtension, "settled_after_extension"},
+    {EndReason::Miss, "miss"},
 }};
 
 /// The name of `reason` ("settled", ...), or "invalid" for a code outside the table.

@@ -13,3 +13,24 @@ foreach(ranks 1 2 3)
         EXECUTABLE mpi_parallel_hdf5_raw_exe
         ARGS --gtest_filter=CampaignStore.*)
 endforeach()
+
+# `dustdem campaign` end to end (tests/mpi/campaign_cli_test.sh): a plain driver that starts
+# `mpiexec -n K dustdem campaign ...` itself and checks the files with serial h5py
+# (check_campaign_file.py). smoke_np2 runs jobs/smoke.json on 2 ranks and leaves the
+# uninterrupted reference run that the 1-rank, more-workers-than-tasks, kill/resume and
+# signal tests compare with, bitwise.
+set(DUSTDEM_CAMPAIGN_TEST_WORK ${CMAKE_CURRENT_BINARY_DIR}/campaign_runs)
+function(dustdem_add_campaign_cli_test scenario ranks)
+    add_test(NAME mpi_campaign_${scenario}
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli_test.sh ${scenario}
+                $<TARGET_FILE:dustdem> ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+                ${DUSTDEM_CAMPAIGN_TEST_WORK})
+    set_tests_properties(mpi_campaign_${scenario} PROPERTIES LABELS mpi TIMEOUT 120
+        ENVIRONMENT "${DUSTDEM_MPI_ENV}" PROCESSORS ${ranks} ${ARGN})
+endfunction()
+dustdem_add_campaign_cli_test(smoke_np2 2 FIXTURES_SETUP campaign_smoke_reference)
+foreach(scenario np1 more_workers kill_resume signal_stop)
+    dustdem_add_campaign_cli_test(${scenario} 2 FIXTURES_REQUIRED campaign_smoke_reference)
+endforeach()
+dustdem_add_campaign_cli_test(failing_task 2)
+dustdem_add_campaign_cli_test(bad_input 2 FIXTURES_REQUIRED campaign_smoke_reference)

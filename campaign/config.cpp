@@ -1,0 +1,656 @@
+#include "campaign/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "campaign/sha256.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/setup/bpca.hpp"
+
+namespace dem::campaign {
+namespace {
+
+using nlohmann::json;
+
+constexpr double seconds_per_us = 1e-6;
+constexpr double seconds_per_ps = 1e-12;
+/// The most values one range sweep may expand to, and the most tasks a campaign may have
+/// (the campaign file holds every row from the start).
+constexpr int max_sweep_count = 100'000;
+constexpr std::int64_t max_tasks = 100'000'000;
+
+std::string number_text(double value) { return json(value).dump(); }
+
+bool is_name(const std::string& text) {
+    if (text.empty()) return false;
+    return std::all_of(text.begin(), text.end(), [](char ch) {
+        return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+               ch == '_' || ch == '-' || ch == '.';
+    });
+}
+
+/// The rule of a material_from_json() message ("invalid material:\n  <name> = <value> is not
+/// allowed: <rule>" or "material/<key> is an unknown key: <allowed>"), without the parts
+/// that the pointer and value of our own message repeat.
+std::string material_rule(const std::string& message) {
+    for (const std::string marker : {" is not allowed: ", " is an unknown key: "}) {
+        const auto at = message.find(marker);
+        if (at != std::string::npos) {
+            const std::string rest = message.substr(at + marker.size());
+            return marker == " is an unknown key: " ? "unknown key (" + rest + ")" : rest;
+        }
+    }
+    return message;
+}
+
+/** Reads one JSON document into a CampaignConfig, recording type problems, missing required
+ *  keys and unknown keys. Every pointer with such a problem is remembered, so that the value
+ *  checks of CampaignConfig::problems() are not reported a second time for the default that
+ *  stands in for it. */
+class Reader {
+public:
+    std::vector<ConfigProblem> problems;
+    std::set<std::string> broken;  ///< pointers whose value could not be read
+
+    void fail(const std::string& pointer, const json* value, const std::string& rule) {
+        problems.push_back({pointer, value ? value->dump() : "(missing)", rule});
+        broken.insert(pointer);
+    }
+
+    /// Records unknown keys of `object` (allowed lists the known ones).
+    void only_keys(const json& object, const std::string& pointer,
+                   std::initializer_list<const char*> allowed) {
+        for (const auto& [key, value] : object.items()) {
+            if (std::none_of(allowed.begin(), allowed.end(),
+                             [&](const char* known) { return key == known; })) {
+                std::string list;
+                for (const char* known : allowed)
+                    list += (list.empty() ? "" : ", ") + std::string(known);
+                problems.push_back({pointer + "/" + key, value.dump(),
+                                    "unknown key (allowed here: " + list + ")"});
+            }
+        }
+    }
+
+    /// The member `key` of `object`, or nullptr (recording a problem if `required`).
+    const json* member(const json& object, const std::string& pointer, const char* key,
+                       bool required) {
+        const auto it = object.find(key);
+        if (it == object.end()) {
+            if (required) fail(pointer + "/" + key, nullptr, "this key is required");
+            return nullptr;
+        }
+        return &*it;
+    }
+
+    void read_string(const json& object, const std::string& pointer, const char* key, bool required,
+                     std::string& out) {
+        const json* v = member(object, pointer, key, required);
+        if (!v) return;
+        if (!v->is_string()) return fail(pointer + "/" + key, v, "it must be a string");
+        out = v->get<std::string>();
+    }
+
+    void read_bool(const json& object, const std::string& pointer, const char* key, bool required,
+                   bool& out) {
+        const json* v = member(object, pointer, key, required);
+        if (!v) return;
+        if (!v->is_boolean()) return fail(pointer + "/" + key, v, "it must be true or false");
+        out = v->get<bool>();
+    }
+
+    void read_number(const json& object, const std::string& pointer, const char* key, bool required,
+                     double& out) {
+        const json* v = member(object, pointer, key, required);
+        if (!v) return;
+        if (!v->is_number()) return fail(pointer + "/" + key, v, "it must be a number");
+        out = v->get<double>();
+    }
+
+    /// An integer in [lo, hi]; reals (even 2.0) are refused so that the canonical form and
+    /// the hash stay unambiguous.
+    template <typename Int>
+    void read_integer(const json& object, const std::string& pointer, const char* key,
+                      bool required, Int& out) {
+        const json* v = member(object, pointer, key, required);
+        if (!v) return;
+        read_integer_value(*v, pointer + "/" + key, out);
+    }
+
+    template <typename Int>
+    void read_integer_value(const json& v, const std::string& pointer, Int& out) {
+        if (!v.is_number_integer())
+            return fail(pointer, &v, "it must be an integer (no decimal point)");
+        if (v.is_number_unsigned()) {
+            const auto u = v.get<std::uint64_t>();
+            if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
+                return fail(pointer, &v, "it is too large");
+            }
+            out = static_cast<Int>(u);
+            return;
+        }
+        const auto s = v.get<std::int64_t>();
+        if constexpr (std::is_unsigned_v<Int>) {
+            if (s < 0) return fail(pointer, &v, "it must be >= 0");
+        }
+        if (s < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
+            (s > 0 && static_cast<std::uint64_t>(s) >
+                          static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
+            return fail(pointer, &v, "it is out of range");
+        }
+        out = static_cast<Int>(s);
+    }
+
+    /// `overrides` applied to `base`, key by key, so that each problem names its own pointer.
+    Material read_material(const json& overrides, const std::string& pointer,
+                           const Material& base) {
+        if (!overrides.is_object()) {
+            fail(pointer, &overrides, "it must be an object such as {\"preset\": \"ice\"}");
+            return base;
+        }
+        Material out = base;
+        bool ok = true;
+        for (const auto& [key, value] : overrides.items()) {
+            try {
+                out = material_from_json(json{{key, value}}, out);
+            } catch (const ConfigError& e) {
+                fail(pointer + "/" + key, &value, material_rule(e.what()));
+                ok = false;
+            }
+        }
+        if (ok) {
+            try {
+                out.validate();
+            } catch (const ConfigError& e) {
+                fail(pointer, &overrides, e.what());
+            }
+        }
+        return out;
+    }
+
+    void read_sweep(const json& object, const char* key, Sweep& out) {
+        const std::string pointer = std::string("/") + key;
+        const json* v = member(object, "", key, true);
+        if (!v) return;
+        if (v->is_array()) {
+            out.kind = Sweep::Kind::List;
+            out.list.clear();
+            for (std::size_t i = 0; i < v->size(); ++i) {
+                const json& item = (*v)[i];
+                if (!item.is_number()) {
+                    fail(pointer + "/" + std::to_string(i), &item, "it must be a number");
+                    broken.insert(pointer);  // later indices would no longer match the JSON
+                    continue;
+                }
+                out.list.push_back(item.get<double>());
+            }
+            return;
+        }
+        if (!v->is_object()) {
+            return fail(pointer, v,
+                        "it must be a list of numbers, {\"from\", \"to\", \"count\"} or "
+                        "{\"log10_from\", \"log10_to\", \"count\"}");
+        }
+        const bool log10 = v->contains("log10_from") || v->contains("log10_to");
+        out.kind = log10 ? Sweep::Kind::Log10 : Sweep::Kind::Linear;
+        if (log10) {
+            only_keys(*v, pointer, {"log10_from", "log10_to", "count"});
+            read_number(*v, pointer, "log10_from", true, out.from);
+            read_number(*v, pointer, "log10_to", true, out.to);
+        } else {
+            only_keys(*v, pointer, {"from", "to", "count"});
+            read_number(*v, pointer, "from", true, out.from);
+            read_number(*v, pointer, "to", true, out.to);
+        }
+        read_integer(*v, pointer, "count", true, out.count);
+        if (broken.count(pointer + "/from") || broken.count(pointer + "/to") ||
+            broken.count(pointer + "/log10_from") || broken.count(pointer + "/log10_to") ||
+            broken.count(pointer + "/count")) {
+            broken.insert(pointer);
+        }
+    }
+
+    void read_model(const json& item, const std::string& pointer, const Material& base,
+                    ModelConfig& out) {
+        if (!item.is_object()) {
+            return fail(pointer, &item,
+                        "a model must be an object {\"name\", \"friction\", \"t_vis_ps\"[, "
+                        "\"material\"]}");
+        }
+        only_keys(item, pointer, {"name", "friction", "t_vis_ps", "material"});
+        read_string(item, pointer, "name", true, out.name);
+        read_bool(item, pointer, "friction", true, out.friction);
+        read_number(item, pointer, "t_vis_ps", true, out.t_vis_ps);
+        out.material = base;
+        if (const json* m = member(item, pointer, "material", false)) {
+            out.material = read_material(*m, pointer + "/material", base);
+        }
+    }
+
+    CampaignConfig read(const json& doc) {
+        CampaignConfig c;
+        if (!doc.is_object()) {
+            fail("", &doc, "a campaign config must be a JSON object");
+            return c;
+        }
+        only_keys(doc, "",
+                  {"name", "description", "n_tot", "seed", "realizations", "material", "models",
+                   "v_col_m_s", "b_off2", "time_step_tc", "end", "threads_per_worker",
+                   "max_attempts", "max_steps", "max_energy_error", "snapshots"});
+        read_string(doc, "", "name", true, c.name);
+        read_string(doc, "", "description", false, c.description);
+        read_integer(doc, "", "n_tot", true, c.n_tot);
+        read_integer(doc, "", "seed", true, c.seed);
+        read_integer(doc, "", "realizations", false, c.realizations);
+        if (const json* m = member(doc, "", "material", false)) {
+            c.material = read_material(*m, "/material", Material::ice());
+        }
+        if (const json* models = member(doc, "", "models", true)) {
+            if (!models->is_array()) {
+                fail("/models", models, "it must be a list of models");
+            } else {
+                c.models.resize(models->size());
+                for (std::size_t i = 0; i < models->size(); ++i) {
+                    read_model((*models)[i], "/models/" + std::to_string(i), c.material,
+                               c.models[i]);
+                }
+            }
+        }
+        read_sweep(doc, "v_col_m_s", c.v_col_m_s);
+        read_sweep(doc, "b_off2", c.b_off2);
+        read_number(doc, "", "time_step_tc", false, c.time_step_tc);
+        if (const json* e = member(doc, "", "end", false)) {
+            if (!e->is_object()) {
+                fail("/end", e,
+                     "it must be an object {\"c\", \"floor_us\", \"extend\", "
+                     "\"max_extensions\", \"quiet_fraction\"}");
+            } else {
+                only_keys(*e, "/end",
+                          {"c", "floor_us", "extend", "max_extensions", "quiet_fraction"});
+                read_number(*e, "/end", "c", false, c.end.c);
+                read_number(*e, "/end", "floor_us", false, c.end.floor_us);
+                read_number(*e, "/end", "extend", false, c.end.extend);
+                read_integer(*e, "/end", "max_extensions", false, c.end.max_extensions);
+                read_number(*e, "/end", "quiet_fraction", false, c.end.quiet_fraction);
+            }
+        }
+        read_integer(doc, "", "threads_per_worker", false, c.threads_per_worker);
+        read_integer(doc, "", "max_attempts", false, c.max_attempts);
+        read_integer(doc, "", "max_steps", false, c.max_steps);
+        read_number(doc, "", "max_energy_error", false, c.max_energy_error);
+        if (const json* s = member(doc, "", "snapshots", false)) {
+            if (!s->is_object()) {
+                fail("/snapshots", s, "it must be an object {\"tasks\": [ids], \"every_us\"}");
+            } else {
+                only_keys(*s, "/snapshots", {"tasks", "every_us"});
+                if (const json* t = member(*s, "/snapshots", "tasks", false)) {
+                    if (!t->is_array()) {
+                        fail("/snapshots/tasks", t, "it must be a list of task ids");
+                    } else {
+                        for (std::size_t i = 0; i < t->size(); ++i) {
+                            std::int64_t id = -1;
+                            const std::size_t before = problems.size();
+                            read_integer_value((*t)[i], "/snapshots/tasks/" + std::to_string(i),
+                                               id);
+                            if (problems.size() == before) {
+                                c.snapshots.tasks.push_back(id);
+                            } else {
+                                broken.insert("/snapshots/tasks");
+                            }
+                        }
+                    }
+                }
+                read_number(*s, "/snapshots", "every_us", false, c.snapshots.every_us);
+            }
+        }
+        return c;
+    }
+};
+
+/// Problems of one sweep's values (`what` names the axis in the rule).
+void sweep_problems(const Sweep& sweep, const std::string& pointer, bool is_velocity,
+                    std::vector<ConfigProblem>& out) {
+    const auto value_rule = [&](double x) -> std::string {
+        if (!std::isfinite(x)) return "it must be finite";
+        if (is_velocity && !(x > 0.0)) return "a collision velocity must be > 0 m/s";
+        if (!is_velocity && !(x >= 0.0 && x <= 1.0)) return "B_off^2 must lie in [0, 1]";
+        return "";
+    };
+    if (sweep.kind == Sweep::Kind::List) {
+        if (sweep.list.empty()) {
+            out.push_back({pointer, "[]", "the list must hold at least one value"});
+            return;
+        }
+        for (std::size_t i = 0; i < sweep.list.size(); ++i) {
+            const std::string rule = value_rule(sweep.list[i]);
+            if (!rule.empty()) {
+                out.push_back(
+                    {pointer + "/" + std::to_string(i), number_text(sweep.list[i]), rule});
+            } else if (i > 0 && !(sweep.list[i] > sweep.list[i - 1])) {
+                out.push_back({pointer + "/" + std::to_string(i), number_text(sweep.list[i]),
+                               "the values must be strictly ascending (previous: " +
+                                   number_text(sweep.list[i - 1]) + ")"});
+            }
+        }
+        return;
+    }
+    const bool log10 = sweep.kind == Sweep::Kind::Log10;
+    const std::string from_key = log10 ? "/log10_from" : "/from";
+    const std::string to_key = log10 ? "/log10_to" : "/to";
+    if (sweep.count < 1 || sweep.count > max_sweep_count) {
+        out.push_back({pointer + "/count", std::to_string(sweep.count),
+                       "it must lie in [1, " + std::to_string(max_sweep_count) + "]"});
+        return;
+    }
+    if (!std::isfinite(sweep.from) || !std::isfinite(sweep.to) ||
+        (log10 && (std::abs(sweep.from) > 300 || std::abs(sweep.to) > 300))) {
+        out.push_back(
+            {pointer, sweep.to_json().dump(), "the ends must be finite (|log10| <= 300)"});
+        return;
+    }
+    if (sweep.count == 1 && sweep.from != sweep.to) {
+        out.push_back({pointer + to_key, number_text(sweep.to),
+                       "with count = 1 the range is one value: set " + to_key.substr(1) + " = " +
+                           from_key.substr(1) + " or use a list"});
+    }
+    if (sweep.count > 1 && !(sweep.to > sweep.from)) {
+        out.push_back({pointer + to_key, number_text(sweep.to),
+                       "it must be > " + from_key.substr(1) + " = " + number_text(sweep.from) +
+                           " (the values are strictly ascending)"});
+    }
+    const std::vector<double> values = sweep.values();
+    for (const std::size_t end : {std::size_t{0}, values.size() - 1}) {
+        const std::string rule = value_rule(values[end]);
+        if (!rule.empty()) {
+            out.push_back({pointer + (end == 0 ? from_key : to_key),
+                           number_text(end == 0 ? sweep.from : sweep.to),
+                           rule + (log10 ? " (the value is 10^" +
+                                               number_text(end == 0 ? sweep.from : sweep.to) +
+                                               " = " + number_text(values[end]) + ")"
+                                         : "")});
+        }
+    }
+}
+
+json sweep_json_numbers(const std::vector<double>& values) {
+    json out = json::array();
+    for (const double v : values) out.push_back(v);
+    return out;
+}
+
+}  // namespace
+
+std::string ConfigProblem::message() const {
+    return (pointer.empty() ? std::string("(document)") : pointer) + " = " + value +
+           " is not allowed: " + rule;
+}
+
+void throw_config_problems(std::string_view source, const std::vector<ConfigProblem>& problems) {
+    std::string text = "invalid campaign config";
+    if (!source.empty()) text += " '" + std::string(source) + "'";
+    text += " (" + std::to_string(problems.size()) + " problem" +
+            (problems.size() == 1 ? "" : "s") + "):";
+    for (const auto& p : problems) text += "\n  " + p.message();
+    throw ConfigError(text);
+}
+
+std::vector<double> Sweep::values() const {
+    if (kind == Kind::List) return list;
+    std::vector<double> out;
+    if (count < 1) return out;
+    out.reserve(static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+        const double x =
+            count == 1 ? from
+                       : (from * static_cast<double>(count - 1 - i) + to * static_cast<double>(i)) /
+                             static_cast<double>(count - 1);
+        out.push_back(kind == Kind::Log10 ? std::pow(10.0, x) : x);
+    }
+    return out;
+}
+
+nlohmann::json Sweep::to_json() const {
+    switch (kind) {
+        case Kind::List: return sweep_json_numbers(list);
+        case Kind::Linear: return {{"from", from}, {"to", to}, {"count", count}};
+        case Kind::Log10: return {{"log10_from", from}, {"log10_to", to}, {"count", count}};
+    }
+    return nullptr;
+}
+
+TaskGrid CampaignConfig::grid() const {
+    return TaskGrid{realizations, static_cast<int>(models.size()),
+                    static_cast<int>(v_col_m_s.values().size()),
+                    static_cast<int>(b_off2.values().size())};
+}
+
+std::vector<ConfigProblem> CampaignConfig::problems() const {
+    std::vector<ConfigProblem> out;
+    const auto add = [&](std::string pointer, std::string value, std::string rule) {
+        out.push_back({std::move(pointer), std::move(value), std::move(rule)});
+    };
+    const auto finite_positive = [&](const char* pointer, double value, const char* rule) {
+        if (!(std::isfinite(value) && value > 0.0)) add(pointer, number_text(value), rule);
+    };
+    if (!is_name(name)) {
+        add("/name", json(name).dump(),
+            "it must be a non-empty name of letters, digits, '_', '-' and '.'");
+    }
+    if (n_tot < 2 || n_tot % 2 != 0) {
+        add("/n_tot", std::to_string(n_tot),
+            "it must be an even integer >= 2 (N_tar = N_pro = n_tot/2)");
+    } else if (static_cast<std::size_t>(n_tot / 2) > max_bpca_particles) {
+        add("/n_tot", std::to_string(n_tot),
+            "n_tot/2 must be <= " + std::to_string(max_bpca_particles) +
+                " (the BPCA builder's limit)");
+    }
+    if (realizations < 1) add("/realizations", std::to_string(realizations), "it must be >= 1");
+    try {
+        material.validate();
+    } catch (const ConfigError& e) {
+        add("/material", material_to_json(material).dump(), e.what());
+    }
+    if (models.empty()) add("/models", "[]", "the list must hold at least one model");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < models.size(); ++i) {
+        const ModelConfig& m = models[i];
+        const std::string at = "/models/" + std::to_string(i);
+        if (!is_name(m.name)) {
+            add(at + "/name", json(m.name).dump(),
+                "it must be a non-empty name of letters, digits, '_', '-' and '.'");
+        } else if (!names.insert(m.name).second) {
+            add(at + "/name", json(m.name).dump(), "model names must be unique (it appears twice)");
+        }
+        if (!(std::isfinite(m.t_vis_ps) && m.t_vis_ps >= 0.0)) {
+            add(at + "/t_vis_ps", number_text(m.t_vis_ps), "T_vis must be finite and >= 0 ps");
+        }
+        try {
+            m.material.validate();
+        } catch (const ConfigError& e) {
+            add(at + "/material", material_to_json(m.material).dump(), e.what());
+        }
+    }
+    sweep_problems(v_col_m_s, "/v_col_m_s", true, out);
+    sweep_problems(b_off2, "/b_off2", false, out);
+    if (!(std::isfinite(time_step_tc) && time_step_tc > 0.0 && time_step_tc <= 1.0)) {
+        add("/time_step_tc", number_text(time_step_tc), "dt/t_c must lie in (0, 1]");
+    }
+    finite_positive("/end/c", end.c, "C must be finite and > 0");
+    if (!(std::isfinite(end.floor_us) && end.floor_us >= 0.0)) {
+        add("/end/floor_us", number_text(end.floor_us), "t_floor must be finite and >= 0 us");
+    }
+    finite_positive("/end/extend", end.extend, "the extension fraction must be finite and > 0");
+    if (end.max_extensions < 0) {
+        add("/end/max_extensions", std::to_string(end.max_extensions), "it must be >= 0");
+    }
+    if (!(std::isfinite(end.quiet_fraction) && end.quiet_fraction > 0.0 &&
+          end.quiet_fraction < 1.0)) {
+        add("/end/quiet_fraction", number_text(end.quiet_fraction), "it must lie in (0, 1)");
+    }
+    if (threads_per_worker < 0) {
+        add("/threads_per_worker", std::to_string(threads_per_worker),
+            "it must be >= 0 (0 = the OpenMP default)");
+    }
+    if (max_attempts < 1) add("/max_attempts", std::to_string(max_attempts), "it must be >= 1");
+    if (max_steps < 0) add("/max_steps", std::to_string(max_steps), "it must be >= 0 (0 = no cap)");
+    finite_positive("/max_energy_error", max_energy_error,
+                    "the bound on energy_error_rel must be finite and > 0");
+    finite_positive("/snapshots/every_us", snapshots.every_us,
+                    "the frame interval must be finite and > 0 us");
+    const auto sweep_ok = [](const Sweep& sweep) {
+        return sweep.kind == Sweep::Kind::List ||
+               (sweep.count >= 1 && sweep.count <= max_sweep_count);
+    };
+    if (!sweep_ok(v_col_m_s) || !sweep_ok(b_off2) || realizations < 1) return out;
+    const std::int64_t tasks = grid().n_tasks();
+    if (tasks > max_tasks) {
+        add("/realizations", std::to_string(realizations),
+            "realizations x models x v_col x B^2 = " + std::to_string(tasks) + " tasks; at most " +
+                std::to_string(max_tasks) + " fit one campaign file");
+    }
+    for (std::size_t i = 0; i < snapshots.tasks.size() && tasks > 0; ++i) {  // 0: reported above
+        const std::int64_t id = snapshots.tasks[i];
+        const std::string at = "/snapshots/tasks/" + std::to_string(i);
+        if (id < 0 || id >= tasks) {
+            add(at, std::to_string(id),
+                "a task id must lie in [0, " + std::to_string(tasks) + ") for this grid");
+        } else if (i > 0 && id <= snapshots.tasks[i - 1]) {
+            add(at, std::to_string(id), "task ids must be strictly ascending");
+        }
+    }
+    return out;
+}
+
+void CampaignConfig::validate() const {
+    const auto found = problems();
+    if (!found.empty()) throw_config_problems(name, found);
+}
+
+CampaignConfig parse_config(const nlohmann::json& document, std::string_view source) {
+    Reader reader;
+    CampaignConfig config = reader.read(document);
+    std::vector<ConfigProblem> found = std::move(reader.problems);
+    if (document.is_object()) {
+        for (auto& p : config.problems()) {
+            // A value that could not be read stands in as a default: do not judge it.
+            const bool shadowed = std::any_of(
+                reader.broken.begin(), reader.broken.end(), [&](const std::string& bad) {
+                    return p.pointer == bad || p.pointer.rfind(bad + "/", 0) == 0 ||
+                           bad.rfind(p.pointer + "/", 0) == 0;
+                });
+            if (!shadowed) found.push_back(std::move(p));
+        }
+    }
+    if (!found.empty()) throw_config_problems(source, found);
+    return config;
+}
+
+CampaignConfig parse_config_text(std::string_view text, std::string_view source) {
+    json document;
+    try {
+        document = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& e) {
+        throw ConfigError("invalid campaign config" +
+                          (source.empty() ? std::string() : " '" + std::string(source) + "'") +
+                          ": not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+    }
+    return parse_config(document, source);
+}
+
+CampaignConfig load_config(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw ConfigError("campaign config '" + path +
+                          "' cannot be read (missing or no permission)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_config_text(text.str(), path);
+}
+
+nlohmann::json canonical_json(const CampaignConfig& c) {
+    json models = json::array();
+    for (const auto& m : c.models) {
+        models.push_back({{"name", m.name},
+                          {"friction", m.friction},
+                          {"t_vis_ps", m.t_vis_ps},
+                          {"material", material_to_json(m.material)}});
+    }
+    json tasks = json::array();
+    for (const auto id : c.snapshots.tasks) tasks.push_back(id);
+    return {{"name", c.name},
+            {"description", c.description},
+            {"n_tot", c.n_tot},
+            {"seed", c.seed},
+            {"realizations", c.realizations},
+            {"material", material_to_json(c.material)},
+            {"models", models},
+            {"v_col_m_s", c.v_col_m_s.to_json()},
+            {"b_off2", c.b_off2.to_json()},
+            {"time_step_tc", c.time_step_tc},
+            {"end",
+             {{"c", c.end.c},
+              {"floor_us", c.end.floor_us},
+              {"extend", c.end.extend},
+              {"max_extensions", c.end.max_extensions},
+              {"quiet_fraction", c.end.quiet_fraction}}},
+            {"threads_per_worker", c.threads_per_worker},
+            {"max_attempts", c.max_attempts},
+            {"max_steps", c.max_steps},
+            {"max_energy_error", c.max_energy_error},
+            {"snapshots", {{"tasks", tasks}, {"every_us", c.snapshots.every_us}}}};
+}
+
+std::string canonical_text(const CampaignConfig& config) { return canonical_json(config).dump(); }
+
+std::string config_sha256(const CampaignConfig& config) {
+    return sha256_hex(canonical_text(config));
+}
+
+StoreLayout make_layout(const CampaignConfig& config, const std::string& code_version) {
+    StoreLayout layout;
+    for (const auto& m : config.models) {
+        layout.model_names.push_back(m.name);
+        layout.friction.push_back(m.friction ? 1 : 0);
+        layout.t_vis_ps.push_back(m.t_vis_ps);
+    }
+    layout.v_col_m_s = config.v_col_m_s.values();
+    layout.b_off2 = config.b_off2.values();
+    layout.n_realizations = config.realizations;
+    layout.n_tar = config.n_tar();
+    layout.n_pro = config.n_pro();
+    layout.config_json = canonical_text(config);
+    layout.config_sha256 = sha256_hex(layout.config_json);
+    layout.code_version = code_version;
+    return layout;
+}
+
+CollisionConfig collision_config(const CampaignConfig& config, const TaskIndex& index) {
+    const TaskGrid grid = config.grid();
+    const std::int64_t task = grid.flatten(index);  // throws for an index off the grid
+    const ModelConfig& model = config.models[static_cast<std::size_t>(index.model)];
+    CollisionConfig out;
+    out.simulation.material = model.material;
+    out.simulation.friction = model.friction;
+    out.simulation.viscoelastic_time = model.t_vis_ps * seconds_per_ps;
+    out.simulation.time_step_tc = config.time_step_tc;
+    out.simulation.threads = config.threads_per_worker;
+    out.v_col = config.v_col_m_s.values()[static_cast<std::size_t>(index.v)];
+    out.b_off2 = config.b_off2.values()[static_cast<std::size_t>(index.b)];
+    out.end.c = config.end.c;
+    out.end.floor = config.end.floor_us * seconds_per_us;
+    out.end.extend = config.end.extend;
+    out.end.max_extensions = config.end.max_extensions;
+    out.end.quiet_fraction = config.end.quiet_fraction;
+    out.max_steps = config.max_steps;
+    const auto& snap = config.snapshots.tasks;
+    if (std::binary_search(snap.begin(), snap.end(), task)) {
+        out.frame_interval = config.snapshots.every_us * seconds_per_us;
+    }
+    return out;
+}
+
+}  // namespace dem::campaign

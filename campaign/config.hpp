@@ -1,0 +1,168 @@
+#pragma once
+/**
+ * The campaign config (design.md §3): JSON → typed structs, validation, the canonical form
+ * whose SHA-256 identifies a campaign (style.md §10), and the mapping of one task to the
+ * engine's CollisionConfig.
+ *
+ * Keys (SI unless the key names another unit; every optional key has the default shown):
+ *   name                string, [A-Za-z0-9_.-]+                       required
+ *   description         string, free text for humans                  ""
+ *   n_tot               even integer ≥ 2; N_tar = N_pro = n_tot/2      required
+ *   seed                integer in [0, 2^64)                           required
+ *   realizations        integer ≥ 1 (independent aggregate pairs)      1
+ *   material            {"preset": "ice", <overrides>} (engine/contact/material.hpp)  ice
+ *   models              non-empty list of {name, friction, t_vis_ps[, material]}; a model's
+ *                       material is the campaign's material with the model's overrides
+ *   v_col_m_s, b_off2   a list of numbers, {"from", "to", "count"} (linear) or
+ *                       {"log10_from", "log10_to", "count"} (10^x, x linear); strictly
+ *                       ascending; v_col > 0 [m s^-1], B_off² in [0, 1]      required
+ *   time_step_tc        Δt/t_c in (0, 1]                               0.1
+ *   end                 {"c": 5, "floor_us": 1, "extend": 0.5, "max_extensions": 2,
+ *                        "quiet_fraction": 0.2} (physics.md §10.7)
+ *   threads_per_worker  OpenMP threads per task, ≥ 0 (0 = the OpenMP default)   0
+ *   max_attempts        tries per task before it stays failed, ≥ 1      3
+ *   max_steps           step cap per task, ≥ 0 (0 = none); a capped task fails   0
+ *   max_energy_error    bound on energy_error_rel above which a task fails, > 0   1.0
+ *   snapshots           {"tasks": [task ids], "every_us": 0.4}         {[], 0.4}
+ *                       frames go to <FILE without .h5>_snapshots/task_<id>.h5 (+ .xdmf)
+ *
+ * max_energy_error = 1.0, i.e. the books are off by more than the whole initial kinetic
+ * energy. An instability (a too large Δt, a non-physical material) drives energy_error_rel
+ * to ≫ 1 within a few hundred steps, which this catches. A tighter default would fail sound
+ * runs: with the default ExactDrop booking of clamp dissipation (physics.md §10.9) the
+ * ledger of a frictional model does not close to the integrator's error alone, and at N_tot
+ * = 300 we measured energy_error_rel up to 0.32 (frictional, 100 m/s, head-on; ≤ 0.002 for
+ * the frictionless models). Tighten it per campaign where the model closes its ledger.
+ *
+ * Validation collects every problem before failing; each names the JSON pointer, the value
+ * and the rule, and unknown keys are errors.
+ */
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/store.hpp"
+#include "campaign/task.hpp"
+#include "engine/collision.hpp"
+#include "engine/contact/material.hpp"
+
+namespace dem::campaign {
+
+/// One problem found in a config: where, what value, which rule.
+struct ConfigProblem {
+    std::string pointer;  ///< JSON pointer, e.g. "/models/1/t_vis_ps"
+    std::string value;    ///< the offending value as JSON text ("(missing)" if absent)
+    std::string rule;     ///< what is allowed
+
+    /// "<pointer> = <value> is not allowed: <rule>"
+    [[nodiscard]] std::string message() const;
+};
+
+/// Throws dem::ConfigError "invalid campaign config <source>:" with one line per problem.
+[[noreturn]] void throw_config_problems(std::string_view source,
+                                        const std::vector<ConfigProblem>& problems);
+
+/** A sweep over one grid axis (v_col_m_s or b_off2), kept as written so that the canonical
+ *  form (and so the config hash) does not depend on how libm rounds the expansion. */
+struct Sweep {
+    enum class Kind : std::uint8_t { List, Linear, Log10 };
+    Kind kind = Kind::List;
+    std::vector<double> list;  ///< Kind::List: the values
+    double from = 0.0;         ///< Linear: first value; Log10: log10 of the first value
+    double to = 0.0;           ///< Linear: last value; Log10: log10 of the last value
+    int count = 0;             ///< Linear, Log10: number of values, ≥ 1
+
+    /// The grid values: the list, or for i = 0 … count−1 with x_i = (from (n−1−i) + to i)/(n−1)
+    /// (exact at both ends), x_i (Linear) or 10^x_i (Log10). count = 1 gives from (10^from).
+    [[nodiscard]] std::vector<double> values() const;
+    [[nodiscard]] nlohmann::json to_json() const;
+};
+
+/// The stop rule, in the config's units (physics.md §10.7).
+struct EndConfig {
+    double c = 5.0;               ///< C in t0 + max(C b_max/v_col, t_floor) [1]
+    double floor_us = 1.0;        ///< t_floor [µs]
+    double extend = 0.5;          ///< extension as a fraction of (t_end − t0) [1]
+    int max_extensions = 2;       ///< [1]
+    double quiet_fraction = 0.2;  ///< the last fraction of the run that must be quiet [1]
+};
+
+/// Which tasks write snapshot frames, and how often.
+struct SnapshotConfig {
+    std::vector<std::int64_t> tasks;  ///< task ids (design.md §5 numbering), ascending, unique
+    double every_us = 0.4;            ///< time between frames [µs], > 0
+};
+
+/// One contact model of the sweep.
+struct ModelConfig {
+    std::string name;       ///< unique within the campaign
+    bool friction = true;   ///< rolling, sliding and twisting springs on
+    double t_vis_ps = 0.0;  ///< viscoelastic time T_vis [ps], ≥ 0
+    Material material;      ///< the campaign material with this model's overrides applied
+};
+
+/** A validated campaign config. Construct it with parse_config(); a struct built by hand can
+ *  be checked with validate(). */
+struct CampaignConfig {
+    std::string name;
+    std::string description;
+    std::int64_t n_tot = 0;               ///< N_tar + N_pro, even, ≥ 2 [particles]
+    std::uint64_t seed = 0;               ///< the campaign seed (physics.md §10.5)
+    int realizations = 1;                 ///< [1]
+    Material material = Material::ice();  ///< the campaign's base material
+    std::vector<ModelConfig> models;
+    Sweep v_col_m_s;            ///< [m s^-1]
+    Sweep b_off2;               ///< [1]
+    double time_step_tc = 0.1;  ///< Δt/t_c [1]
+    EndConfig end;
+    int threads_per_worker = 0;     ///< [1], 0 = OpenMP default
+    int max_attempts = 3;           ///< [1]
+    std::int64_t max_steps = 0;     ///< per task [1], 0 = no cap
+    double max_energy_error = 1.0;  ///< bound on energy_error_rel [1]
+    SnapshotConfig snapshots;
+
+    /// Every rule broken by the values, each with its JSON pointer (empty when valid).
+    [[nodiscard]] std::vector<ConfigProblem> problems() const;
+    /// Throws dem::ConfigError listing problems() if there are any.
+    void validate() const;
+
+    [[nodiscard]] std::int64_t n_tar() const { return n_tot / 2; }
+    [[nodiscard]] std::int64_t n_pro() const { return n_tot - n_tot / 2; }
+    /// The task grid (realizations, models, v_col, B²).
+    [[nodiscard]] TaskGrid grid() const;
+    [[nodiscard]] std::int64_t n_tasks() const { return grid().n_tasks(); }
+};
+
+/** Parses and validates a config document. Throws dem::ConfigError listing every problem:
+ *  wrong types, missing required keys, unknown keys, values breaking their rules. `source`
+ *  (e.g. the file name) heads the message. */
+CampaignConfig parse_config(const nlohmann::json& document, std::string_view source = "");
+
+/// Parses JSON text (a syntax error is a ConfigError naming the byte position), then as above.
+CampaignConfig parse_config_text(std::string_view text, std::string_view source = "");
+
+/// Reads and parses the file `path`; an unreadable file is a ConfigError naming it.
+CampaignConfig load_config(const std::string& path);
+
+/// The canonical JSON: every key, defaults filled in, materials resolved in full, numbers
+/// typed (reals as reals); keys sorted (nlohmann::json objects are). parse_config of it gives
+/// the same config back.
+nlohmann::json canonical_json(const CampaignConfig& config);
+/// canonical_json(config).dump(): the text stored in /config and hashed.
+std::string canonical_text(const CampaignConfig& config);
+/// sha256_hex(canonical_text(config)): the campaign's identity (root attribute config_sha256).
+std::string config_sha256(const CampaignConfig& config);
+
+/// The campaign file layout of `config` (design.md §5).
+StoreLayout make_layout(const CampaignConfig& config, const std::string& code_version);
+
+/** The engine's configuration for one task: the model's material, friction and T_vis; the
+ *  grid point's v_col and B²; Δt, end rule, step cap and threads of the campaign. Frames are
+ *  requested (every snapshots.every_us) only if the task is listed in snapshots.tasks. */
+CollisionConfig collision_config(const CampaignConfig& config, const TaskIndex& index);
+
+}  // namespace dem::campaign

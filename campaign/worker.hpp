@@ -1,0 +1,85 @@
+#pragma once
+/**
+ * The worker side of a campaign: run one task with the engine, judge the outcome, write the
+ * task's row into the campaign file (independent I/O, status byte last), and the loop that
+ * asks rank 0 for tasks (protocol.hpp).
+ *
+ * Failure isolation (style.md §9): everything that goes wrong inside one task (an exception
+ * from the engine, a step cap, a non-finite result, an energy drift above max_energy_error)
+ * makes that task Failed with its message; the worker goes on with the next task.
+ */
+
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "campaign/config.hpp"
+#include "campaign/protocol.hpp"
+#include "campaign/store.hpp"
+#include "campaign/task.hpp"
+#include "engine/collision.hpp"
+
+namespace dem::campaign {
+
+/** The aggregates of each (realization, material) a worker has needed, built once with
+ *  realization_aggregates(n_tar, n_pro, seed, realization, material) and kept (at most
+ *  `capacity`, the least recently used dropped first). Deterministic: the same key always
+ *  gives bitwise the same aggregates, so a task's result depends only on (config, task). A
+ *  model whose material overrides change r1 or δ0 gets its own (rescaled) aggregates. */
+class AggregateCache {
+public:
+    AggregateCache(std::int64_t n_tar, std::int64_t n_pro, std::uint64_t seed,
+                   std::size_t capacity = 8);
+
+    /// The aggregates of `realization` for monomers of `material`.
+    const RealizationAggregates& get(int realization, const Material& material);
+
+    /// Number of builds so far [1] (for tests and the summary).
+    [[nodiscard]] std::int64_t builds() const { return builds_; }
+
+private:
+    std::int64_t n_tar_, n_pro_;
+    std::uint64_t seed_;
+    std::size_t capacity_;
+    std::int64_t builds_ = 0;
+    /// Most recently used first: (key, aggregates); the key is realization + material JSON.
+    std::list<std::pair<std::string, RealizationAggregates>> entries_;
+};
+
+/// What one attempt at a task came to.
+struct TaskOutcome {
+    TaskStatus status = TaskStatus::Failed;  ///< Done or Failed
+    std::optional<TaskResult> result;        ///< the engine's result, if it finished
+    std::string error;                       ///< why it failed; empty for Done
+    double wall_s = 0.0;                     ///< wall-clock time of the attempt [s]
+};
+
+/// Where the snapshot files of `campaign_file` go: "<path without .h5>_snapshots".
+std::string snapshot_directory(const std::string& campaign_file);
+
+/** Runs task `task` of `config` and judges it: Done if the engine finished with every value
+ *  finite and energy_error_rel ≤ max_energy_error, Failed (with the reason) otherwise. Never
+ *  throws for a problem of the task itself. If the task is listed in snapshots.tasks its
+ *  frames go to <snapshot_dir>/task_<id>.h5 (+ .xdmf). */
+TaskOutcome run_task(const CampaignConfig& config, std::int64_t task, AggregateCache& cache,
+                     const std::string& snapshot_dir);
+
+/** One attempt, recorded: set_status(Running, attempt), run_task(), write_result() if the
+ *  engine gave a result, then set_status(Done or Failed, attempt, error) — the status byte
+ *  last. Returns the summary for rank 0. A failed write to the file is reported as a failed
+ *  attempt (the row then stays "running" in the file, and a resume reruns it). */
+ResultMessage execute_task(CampaignStore& store, const CampaignConfig& config,
+                           const AssignmentMessage& assignment, AggregateCache& cache,
+                           const std::string& snapshot_dir);
+
+/** The worker loop on ranks 1 … P−1: Request, then run every Assignment and answer it with a
+ *  Result, until Stop. Throws ProtocolError for a message that breaks the protocol. */
+void run_worker(MPI_Comm comm, CampaignStore& store, const CampaignConfig& config,
+                const std::string& snapshot_dir);
+
+}  // namespace dem::campaign

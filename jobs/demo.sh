@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The README's main job: install what is missing, build (Release), run the default campaign
+# jobs/demo.json on 2 MPI ranks, reduce it and draw the paper's figures.
+#
+# Usage: bash jobs/demo.sh [build-dir] [output-dir]   (defaults: build, .)
+# Outputs (in output-dir): demo.h5 (the campaign file, design.md §5), demo_reduced/ (CSV
+# tables of `dustdem reduce`), demo_figures/ (PNG + PDF of analysis/plot_campaign.py).
+#
+# Running it again continues demo.h5 where it stopped (done tasks are skipped), so an
+# interrupted demo is resumed rather than started over. Stop it gracefully with Ctrl-C or
+# `kill -USR1 <pid of mpirun>`: the task in flight finishes, demo.h5 is closed, and the next
+# run of this script resumes. Exit status: that of the first step that failed.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$(realpath -m "${1:-$here/build}")"
+out="$(realpath -m "${2:-.}")"
+ranks=2
+
+bash "$here/jobs/setup-debian.sh"
+
+# Open MPI refuses root and more ranks than cores unless told; containers run as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j"$(nproc)" --target dustdem
+dustdem="$build/campaign/dustdem"
+mkdir -p "$out"
+cd "$out"
+
+campaign="$out/demo.h5"
+if [ -e "$campaign" ]; then
+    echo "demo.sh: $campaign exists: continuing it (done tasks are skipped)" >&2
+fi
+start=$(date +%s)
+status=0
+# mpirun answers SIGINT by killing its ranks a second later, so it runs in a session of its
+# own (setsid: Ctrl-C reaches only this script), and the script forwards SIGUSR1, which
+# mpirun passes on to every rank: rank 0 then stops handing out tasks and closes the file.
+setsid mpirun -np "$ranks" --oversubscribe "$dustdem" campaign run "$here/jobs/demo.json" \
+    --out "$campaign" &
+mpirun_pid=$!
+trap 'kill -USR1 "$mpirun_pid" 2>/dev/null || true' INT TERM
+wait "$mpirun_pid" || status=$?
+while kill -0 "$mpirun_pid" 2>/dev/null; do wait "$mpirun_pid" || status=$?; done
+trap - INT TERM
+echo "demo.sh: campaign step took $(($(date +%s) - start)) s (exit $status)" >&2
+if [ "$status" -ne 0 ]; then
+    echo "demo.sh: the campaign did not finish; run \`bash jobs/demo.sh\` again to resume it," \
+         "or see \`$dustdem campaign status $campaign\`" >&2
+    exit "$status"
+fi
+
+if "$dustdem" --help | grep -q '^  reduce '; then
+    "$dustdem" reduce "$campaign" --csv "$out/demo_reduced"
+else
+    echo "demo.sh: this dustdem has no 'reduce' subcommand yet; skipping the reduction" >&2
+fi
+/usr/bin/python3 "$here/analysis/plot_campaign.py" "$campaign" --out "$out/demo_figures"
+
+echo "demo.sh: outputs:" >&2
+echo "  campaign file  $campaign   (dustdem campaign status $campaign)" >&2
+echo "  tables         $out/demo_reduced/" >&2
+echo "  figures        $out/demo_figures/" >&2

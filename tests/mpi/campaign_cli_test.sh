@@ -1,0 +1,334 @@
+#!/usr/bin/env bash
+# End-to-end tests of `dustdem campaign` (the MPI tier, style.md §12). A plain driver, not an
+# MPI program: it starts `mpiexec -n K --oversubscribe dustdem campaign ...` itself, since
+# mpiexec may not be run from inside an MPI-initialised process.
+#
+# usage: campaign_cli_test.sh SCENARIO DUSTDEM MPIEXEC SOURCE_DIR WORK_DIR
+#   SCENARIO: smoke_np2 | np1 | more_workers | failing_task | kill_resume | signal_stop |
+#             bad_input
+# smoke_np2 leaves WORK_DIR/smoke_np2/smoke.h5, the uninterrupted 2-rank run of
+# jobs/smoke.json that np1, more_workers, kill_resume and signal_stop compare with.
+set -uo pipefail
+
+scenario=$1
+dustdem=$2
+mpiexec=$3
+source_dir=$4
+work=$5/$scenario
+
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+python=/usr/bin/python3
+checker="$source_dir/tests/mpi/check_campaign_file.py"
+smoke="$source_dir/jobs/smoke.json"
+reference="$5/smoke_np2/smoke.h5"
+
+fail() {
+    echo "FAIL [$scenario]: $*" >&2
+    exit 1
+}
+note() { echo "[$scenario] $*" >&2; }
+
+# run_campaign K LOG ARGS...: runs `dustdem campaign ARGS` on K ranks; sets rc. K = 0 runs
+# the binary directly (an MPI singleton): Open MPI's mpiexec takes 1-2 s to wind down a job
+# that exits non-zero, which would dominate the bad-input cases.
+run_campaign() {
+    local ranks=$1 log=$2
+    shift 2
+    if [ "$ranks" -eq 0 ]; then
+        "$dustdem" campaign "$@" >"$log.out" 2>"$log.err"
+    else
+        "$mpiexec" -n "$ranks" --oversubscribe "$dustdem" campaign "$@" >"$log.out" 2>"$log.err"
+    fi
+    rc=$?
+}
+
+# status_json FILE KEY: one number from `campaign status --json` (counts.KEY or a top key).
+status_field() {
+    "$dustdem" campaign status "$1" --json |
+        "$python" -c "import json,sys; d=json.load(sys.stdin); k=sys.argv[1]; print(d['counts'][k] if k in d['counts'] else d[k])" "$2"
+}
+
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work" || fail "cannot enter $work"
+
+case "$scenario" in
+
+smoke_np2)
+    run_campaign 2 run run "$smoke" --out smoke.h5
+    [ "$rc" -eq 0 ] || fail "campaign run exited $rc: $(cat run.err)"
+    grep -q '^\[8/8\] task' run.err || fail "no progress line [8/8] on stderr: $(cat run.err)"
+    grep -q 'campaign-layer overhead' run.err || fail "no summary: $(cat run.err)"
+    "$python" "$checker" layout smoke.h5 --all-done || fail "the file does not match design.md §5"
+    [ "$(status_field smoke.h5 done)" = 8 ] || fail "status --json does not count 8 done"
+    [ "$(status_field smoke.h5 tasks)" = 8 ] || fail "status --json does not count 8 tasks"
+    [ "$(status_field smoke.h5 eta_s)" = 0.0 ] || fail "eta_s of a finished campaign is not 0"
+    "$dustdem" campaign status smoke.h5 >status.txt || fail "campaign status exited $?"
+    grep -q 'frictionless_tvis6 .*4/4' status.txt || fail "no per-model line: $(cat status.txt)"
+    # The same command again continues the (finished) campaign instead of starting over.
+    cp smoke.h5 again.h5
+    run_campaign 2 again run "$smoke" --out again.h5
+    [ "$rc" -eq 0 ] || fail "a second campaign run exited $rc: $(cat again.err)"
+    grep -q '8 done, 0 to run' again.err || fail "the second run did not resume: $(cat again.err)"
+    "$python" "$checker" compare smoke.h5 again.h5 || fail "the second run changed results"
+    [ ! -e smoke.h5.lock ] || fail "the run left its lock file behind"
+    # snapshots.tasks = [7]: that task's frames, with the XDMF index beside them.
+    [ -e smoke_snapshots/task_000007.xdmf ] || fail "no snapshot XDMF for task 7"
+    "$python" - <<'EOF' || fail "the snapshot file of task 7 is not as expected"
+import h5py
+with h5py.File("smoke_snapshots/task_000007.h5", "r") as f:
+    assert f.attrs["format"] in (b"dustdem-snapshots", "dustdem-snapshots")
+    frames = list(f["frames"])
+    assert len(frames) >= 3, frames
+    assert f["frames"][frames[-1]]["position_m"].shape == (40, 3)
+EOF
+    [ "$(ls smoke_snapshots | wc -l)" = 2 ] || fail "snapshots of other tasks: $(ls smoke_snapshots)"
+    ;;
+
+np1)
+    run_campaign 1 run run "$smoke" --out smoke.h5
+    [ "$rc" -eq 0 ] || fail "campaign run on 1 rank exited $rc: $(cat run.err)"
+    grep -q 'on 1 rank' run.err || fail "the single rank did not run the tasks itself: $(cat run.err)"
+    "$python" "$checker" layout smoke.h5 --all-done || fail "the file does not match design.md §5"
+    "$python" "$checker" compare smoke.h5 "$reference" || fail "1 rank and 2 ranks differ"
+    ;;
+
+more_workers)
+    # 2 workers for 1 task and 3 workers for 2 tasks: idle workers must be stopped cleanly.
+    # Both grids are subsets of smoke.json's, so the results must equal the smoke run's.
+    "$python" - "$smoke" <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c.pop("snapshots")
+one = dict(c, name="one_task", models=[c["models"][0]], v_col_m_s=[50.0], b_off2=[0.5])
+two = dict(c, name="two_tasks", models=[c["models"][1]], v_col_m_s=[10.0], b_off2=[0.0, 0.5])
+json.dump(one, open("one_task.json", "w"))
+json.dump(two, open("two_tasks.json", "w"))
+EOF
+    run_campaign 3 one run one_task.json --out one.h5
+    [ "$rc" -eq 0 ] || fail "3 ranks, 1 task: exited $rc: $(cat one.err)"
+    run_campaign 4 two run two_tasks.json --out two.h5
+    [ "$rc" -eq 0 ] || fail "4 ranks, 2 tasks: exited $rc: $(cat two.err)"
+    for f in one.h5 two.h5; do
+        "$python" "$checker" layout "$f" --all-done || fail "$f does not match design.md §5"
+        "$python" "$checker" compare "$f" "$reference" || fail "$f differs from the smoke run"
+    done
+    ;;
+
+failing_task)
+    # One task fails deterministically: at 10 m/s the run needs more than max_steps = 6000
+    # steps (C b_max/v_col alone is ~0.3 us = 15,000 steps), at 100 m/s it needs < 4000.
+    "$python" - "$smoke" <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c.pop("snapshots")
+c.update(name="failing", models=[c["models"][0]], v_col_m_s=[10.0, 100.0], b_off2=[0.0],
+         end={"floor_us": 0.02}, max_steps=6000, max_attempts=2)
+json.dump(c, open("failing.json", "w"))
+EOF
+    run_campaign 2 run run failing.json --out failing.h5
+    [ "$rc" -eq 1 ] || fail "a campaign with a failed task exited $rc, not 1: $(cat run.err)"
+    grep -q 'FAILED (attempt 2 of 2, giving up)' run.err || fail "no failure line: $(cat run.err)"
+    "$dustdem" campaign status failing.h5 --json >status.json || fail "status exited $?"
+    "$python" - <<'EOF' || fail "status --json does not show the failure: $(cat status.json)"
+import json
+s = json.load(open("status.json"))
+assert s["counts"] == {"pending": 0, "running": 0, "done": 1, "failed": 1}, s["counts"]
+assert len(s["failed"]) == 1, s["failed"]
+f = s["failed"][0]
+assert f["task"] == 0 and f["attempts"] == 2, f
+assert "step cap" in f["error"] and "6000" in f["error"], f["error"]
+EOF
+    "$python" "$checker" layout failing.h5 || fail "failing.h5 does not match design.md §5"
+    # A resume does not rerun a task that used up its attempts, and still exits 1.
+    run_campaign 2 resume resume failing.h5
+    [ "$rc" -eq 1 ] || fail "resume of a spent failure exited $rc, not 1"
+    grep -q '1 done, 0 to run' resume.err || fail "resume reran a spent task: $(cat resume.err)"
+    ;;
+
+kill_resume)
+    # Start a 2-rank campaign, kill -9 it once at least one task is done but not all, resume,
+    # and compare every result with the uninterrupted run: bitwise equal, wall times aside.
+    # mpiexec runs in a session of its own (setsid), and the kill goes to every process of
+    # that session: Open MPI puts each rank in a process group of its own, and a rank that
+    # outlived mpiexec would finish its task behind the test's back.
+    setsid "$mpiexec" -n 2 --oversubscribe "$dustdem" campaign run "$smoke" --out smoke.h5 \
+        >run.out 2>run.err &
+    pid=$!
+    session_pids() {  # the processes of session $pid, from /proc (no procps needed)
+        local stat line rest state session
+        for stat in /proc/[0-9]*/stat; do
+            read -r line <"$stat" 2>/dev/null || continue
+            rest=${line##*) }  # after "pid (comm) ": state ppid pgrp session ...
+            read -r state _ _ session _ <<<"$rest"
+            if [ "$session" = "$pid" ] && [ "$state" != Z ]; then  # a zombie is dead already
+                stat=${stat#/proc/}
+                echo "${stat%/stat}"
+            fi
+        done
+    }
+    kill_session() {
+        local left
+        for _ in $(seq 1 200); do
+            left=$(session_pids)
+            [ -z "$left" ] && return 0
+            kill -KILL $left 2>/dev/null
+            sleep 0.05
+        done
+        fail "processes of the killed campaign survive: $left"
+    }
+    done_count=0
+    for _ in $(seq 1 600); do
+        if [ -e smoke.h5 ]; then
+            start=$(date +%s%N)
+            done_count=$(status_field smoke.h5 done 2>/dev/null || echo 0)
+            took_ms=$((($(date +%s%N) - start) / 1000000))
+            if [ "$took_ms" -gt 5000 ]; then
+                kill_session
+                fail "status on a running campaign took $took_ms ms"
+            fi
+            [ "$done_count" -ge 1 ] && break
+        fi
+        sleep 0.05
+    done
+    kill_session
+    wait "$pid" 2>/dev/null
+    note "killed the run with $done_count task(s) done"
+    [ "$done_count" -ge 1 ] || fail "no task was done before the time-out"
+    left=$(status_field smoke.h5 done)
+    [ "$left" -lt 8 ] || fail "all tasks were done before the kill; the test proves nothing"
+    "$dustdem" campaign status smoke.h5 >status.txt || fail "status after the kill exited $?"
+    run_campaign 2 resume resume smoke.h5
+    [ "$rc" -eq 0 ] || fail "campaign resume exited $rc: $(cat resume.err)"
+    grep -q "$left done, $((8 - left)) to run" resume.err ||
+        fail "resume did not pick up where the run stopped: $(cat resume.err)"
+    "$python" "$checker" layout smoke.h5 --all-done || fail "the resumed file does not match §5"
+    "$python" "$checker" compare smoke.h5 "$reference" || fail "resumed results differ"
+    ;;
+
+signal_stop)
+    # SIGUSR1 to mpiexec (forwarded to every rank): no new tasks, the task in flight ends,
+    # the file is closed, exit 1 with the resume command; resuming completes the campaign.
+    "$mpiexec" -n 2 --oversubscribe "$dustdem" campaign run "$smoke" --out smoke.h5 \
+        >run.out 2>run.err &
+    pid=$!
+    for _ in $(seq 1 600); do
+        [ -e smoke.h5 ] && [ "$(status_field smoke.h5 done 2>/dev/null || echo 0)" -ge 1 ] && break
+        sleep 0.05
+    done
+    kill -USR1 "$pid"
+    wait "$pid"
+    rc=$?
+    [ "$rc" -eq 1 ] || fail "a campaign stopped by a signal exited $rc, not 1: $(cat run.err)"
+    grep -q 'continue with: mpirun -np 2 dustdem campaign resume smoke.h5' run.err ||
+        fail "no resume command in the message: $(cat run.err)"
+    [ "$(status_field smoke.h5 running)" = 0 ] || fail "a task was left running after a graceful stop"
+    # With --grace-s 0 the task in flight is given up at once: the job is aborted (MPI_Abort),
+    # the file stays valid, and the next resume reruns what is not done.
+    before=$(status_field smoke.h5 done)
+    "$mpiexec" -n 2 --oversubscribe "$dustdem" campaign resume smoke.h5 --grace-s 0 \
+        >abort.out 2>abort.err &
+    pid=$!
+    for _ in $(seq 1 600); do
+        [ "$(status_field smoke.h5 done 2>/dev/null || echo 0)" -gt "$before" ] && break
+        sleep 0.05
+    done
+    kill -USR1 "$pid"
+    wait "$pid"
+    rc=$?
+    if grep -q 'grace period of 0s ran out' abort.err; then
+        [ "$rc" -ne 0 ] || fail "an aborted campaign exited 0"
+        grep -q 'continue with: mpirun -np 2 dustdem campaign resume smoke.h5' abort.err ||
+            fail "no resume command in the abort message: $(cat abort.err)"
+    else  # the task in flight ended in the 2 ms before rank 0 looked: a graceful stop
+        [ "$rc" -eq 1 ] || fail "a stopped campaign exited $rc: $(cat abort.err)"
+        note "no task was in flight when the signal came; the abort path was not exercised"
+    fi
+    "$python" "$checker" layout smoke.h5 || fail "the aborted campaign left an invalid file"
+    run_campaign 2 resume resume smoke.h5
+    [ "$rc" -eq 0 ] || fail "campaign resume exited $rc: $(cat resume.err)"
+    "$python" "$checker" compare smoke.h5 "$reference" || fail "resumed results differ"
+    ;;
+
+bad_input)
+    # Each malformed config exits 2 with a message naming the key, and leaves no file.
+    "$python" - "$smoke" <<'EOF'
+import json, sys
+base = json.load(open(sys.argv[1]))
+def variant(name, change):
+    c = json.loads(json.dumps(base))
+    change(c)
+    json.dump(c, open(f"bad_{name}.json", "w"))
+variant("unknown_key", lambda c: c.update(n_totl=40))
+variant("wrong_type", lambda c: c.update(n_tot="40"))
+variant("v_zero", lambda c: c.update(v_col_m_s=[0.0, 10.0]))
+variant("b_outside", lambda c: c.update(b_off2=[0.0, 1.5]))
+variant("n_odd", lambda c: c.update(n_tot=41))
+variant("n_small", lambda c: c.update(n_tot=0))
+variant("duplicate_model", lambda c: c["models"][1].update(name=c["models"][0]["name"]))
+variant("empty_models", lambda c: c.update(models=[]))
+variant("empty_b", lambda c: c.update(b_off2=[]))
+variant("unknown_preset", lambda c: c["material"].update(preset="basalt"))
+variant("negative_tvis", lambda c: c["models"][0].update(t_vis_ps=-6))
+variant("bad_override", lambda c: c["models"][0].update(material={"youngs_modulus_Pa": -7e9}))
+variant("unknown_model_key", lambda c: c["models"][0].update(frction=True))
+variant("missing_seed", lambda c: c.pop("seed"))
+variant("unsorted_v", lambda c: c.update(v_col_m_s=[50.0, 10.0]))
+variant("bad_end", lambda c: c["end"].update(max_extensions=-1))
+EOF
+    printf '{"name": "broken", "n_tot": 40,,}' >bad_syntax.json
+    check_bad() {  # check_bad KEY-IN-MESSAGE RANKS ARGS...
+        local key=$1 ranks=$2
+        shift 2
+        run_campaign "$ranks" case "$@"
+        [ "$rc" -eq 2 ] || fail "'campaign $*' exited $rc, not 2: $(cat case.err)"
+        grep -qF -- "$key" case.err || fail "'campaign $*': the message does not name '$key': $(cat case.err)"
+        local left
+        left=$(ls -A | grep -v -E '^(bad_.*\.json|case\.(out|err)|other\.h5|other\.sha|plain\.txt)$')
+        [ -z "$left" ] || fail "'campaign $*' left files behind: $left"
+    }
+    check_bad "/n_totl" 0 run bad_unknown_key.json --out out.h5
+    check_bad "/n_tot" 2 run bad_wrong_type.json --out out.h5
+    check_bad "/v_col_m_s/0" 0 run bad_v_zero.json --out out.h5
+    check_bad "/b_off2/1" 0 run bad_b_outside.json --out out.h5
+    check_bad "/n_tot = 41" 0 run bad_n_odd.json --out out.h5
+    check_bad "/n_tot = 0" 0 run bad_n_small.json --out out.h5
+    check_bad "/models/1/name" 0 run bad_duplicate_model.json --out out.h5
+    check_bad "/models = []" 0 run bad_empty_models.json --out out.h5
+    check_bad "/b_off2 = []" 0 run bad_empty_b.json --out out.h5
+    check_bad "/material/preset" 0 run bad_unknown_preset.json --out out.h5
+    check_bad "/models/0/t_vis_ps" 0 run bad_negative_tvis.json --out out.h5
+    check_bad "/models/0/material/youngs_modulus_Pa" 0 run bad_bad_override.json --out out.h5
+    check_bad "/models/0/frction" 0 run bad_unknown_model_key.json --out out.h5
+    check_bad "/seed" 0 run bad_missing_seed.json --out out.h5
+    check_bad "/v_col_m_s/1" 0 run bad_unsorted_v.json --out out.h5
+    check_bad "/end/max_extensions" 0 run bad_bad_end.json --out out.h5
+    check_bad "not valid JSON" 2 run bad_syntax.json --out out.h5
+    check_bad "missing_dir" 0 run "$smoke" --out missing_dir/out.h5
+    check_bad "nonexistent.json" 0 run nonexistent.json --out out.h5
+    check_bad "--out" 0 run "$smoke"
+    check_bad "--frobnicate" 0 run "$smoke" --out out.h5 --frobnicate
+    check_bad "does not exist" 0 resume nothing.h5
+    echo "not a campaign file" >plain.txt
+    check_bad "plain.txt" 0 resume plain.txt
+    # An existing file made from another config is refused and left untouched.
+    cp "$reference" other.h5
+    sha256sum other.h5 >other.sha
+    "$python" - "$smoke" <<'EOF'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c["seed"] = 2
+json.dump(c, open("bad_other_config.json", "w"))
+EOF
+    check_bad "another config" 2 run bad_other_config.json --out other.h5
+    sha256sum -c --quiet other.sha || fail "the existing file was modified"
+    "$dustdem" campaign status missing.h5 >case.out 2>case.err
+    [ $? -eq 2 ] || fail "status of a missing file did not exit 2"
+    ;;
+
+*)
+    fail "unknown scenario"
+    ;;
+esac
+note "passed"
