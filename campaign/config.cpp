@@ -239,7 +239,8 @@ public:
         }
         only_keys(doc, "",
                   {"name", "description", "n_tot", "seed", "realizations", "material", "models",
-                   "v_col_m_s", "b_off2", "time_step_tc", "end", "threads_per_worker",
+                   "v_col_m_s", "b_off2", "time_step_tc", "clamp_dissipation",
+                   "restore_event_overshoot", "end", "threads_per_worker",
                    "max_attempts", "max_steps", "max_energy_error", "snapshots"});
         read_string(doc, "", "name", true, c.name);
         read_string(doc, "", "description", false, c.description);
@@ -263,6 +264,8 @@ public:
         read_sweep(doc, "v_col_m_s", c.v_col_m_s);
         read_sweep(doc, "b_off2", c.b_off2);
         read_number(doc, "", "time_step_tc", false, c.time_step_tc);
+        read_string(doc, "", "clamp_dissipation", false, c.clamp_dissipation);
+        read_bool(doc, "", "restore_event_overshoot", false, c.restore_event_overshoot);
         if (const json* e = member(doc, "", "end", false)) {
             if (!e->is_object()) {
                 fail("/end", e,
@@ -476,6 +479,10 @@ std::vector<ConfigProblem> CampaignConfig::problems() const {
     }
     sweep_problems(v_col_m_s, "/v_col_m_s", true, out);
     sweep_problems(b_off2, "/b_off2", false, out);
+    if (!clamp_dissipation_from_name(clamp_dissipation)) {
+        add("/clamp_dissipation", "\"" + clamp_dissipation + "\"",
+            "it must be \"exact_drop\" or \"plastic_work\"");
+    }
     if (!(std::isfinite(time_step_tc) && time_step_tc > 0.0 && time_step_tc <= 1.0)) {
         add("/time_step_tc", number_text(time_step_tc), "dt/t_c must lie in (0, 1]");
     }
@@ -591,6 +598,8 @@ nlohmann::json canonical_json(const CampaignConfig& c) {
             {"v_col_m_s", c.v_col_m_s.to_json()},
             {"b_off2", c.b_off2.to_json()},
             {"time_step_tc", c.time_step_tc},
+            {"clamp_dissipation", c.clamp_dissipation},
+            {"restore_event_overshoot", c.restore_event_overshoot},
             {"end",
              {{"c", c.end.c},
               {"floor_us", c.end.floor_us},
@@ -637,6 +646,9 @@ CollisionConfig collision_config(const CampaignConfig& config, const TaskIndex& 
     out.simulation.friction = model.friction;
     out.simulation.viscoelastic_time = model.t_vis_ps * seconds_per_ps;
     out.simulation.time_step_tc = config.time_step_tc;
+    out.simulation.clamp_dissipation =
+        clamp_dissipation_from_name(config.clamp_dissipation).value_or(ClampDissipation::ExactDrop);
+    out.simulation.restore_event_overshoot = config.restore_event_overshoot;
     out.simulation.threads = config.threads_per_worker;
     out.v_col = config.v_col_m_s.values()[static_cast<std::size_t>(index.v)];
     out.b_off2 = config.b_off2.values()[static_cast<std::size_t>(index.b)];

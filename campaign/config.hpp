@@ -17,6 +17,9 @@
  *                       {"log10_from", "log10_to", "count"} (10^x, x linear); strictly
  *                       ascending; v_col > 0 [m s^-1], B_off² in [0, 1]      required
  *   time_step_tc        Δt/t_c in (0, 1]                               0.1
+ *   clamp_dissipation   "exact_drop" (physics.md §10.9) or "plastic_work"   "exact_drop"
+ *                       (engine/contact/README.md: only plastic_work closes the ledger)
+ *   restore_event_overshoot  true/false (SimulationConfig)            true
  *   end                 {"c": 5, "floor_us": 1, "extend": 0.5, "max_extensions": 2,
  *                        "quiet_fraction": 0.2} (physics.md §10.7)
  *   threads_per_worker  OpenMP threads per task, ≥ 0 (0 = the OpenMP default)   0
@@ -118,6 +121,8 @@ struct CampaignConfig {
     Sweep v_col_m_s;            ///< [m s^-1]
     Sweep b_off2;               ///< [1]
     double time_step_tc = 0.1;  ///< Δt/t_c [1]
+    std::string clamp_dissipation = "exact_drop";  ///< SimulationConfig::clamp_dissipation
+    bool restore_event_overshoot = true;           ///< SimulationConfig's
     EndConfig end;
     int threads_per_worker = 0;     ///< [1], 0 = OpenMP default
     int max_attempts = 3;           ///< [1]

@@ -51,11 +51,8 @@ if [ "$status" -ne 0 ]; then
     exit "$status"
 fi
 
-if "$dustdem" --help | grep -q '^  reduce '; then
-    "$dustdem" reduce "$campaign" --csv "$out/demo_reduced"
-else
-    echo "demo.sh: this dustdem has no 'reduce' subcommand yet; skipping the reduction" >&2
-fi
+# The table of <f_gro> by model and v_col, with the v_fra line, goes to stdout.
+"$dustdem" reduce "$campaign" --csv "$out/demo_reduced"
 /usr/bin/python3 "$here/analysis/plot_campaign.py" "$campaign" --out "$out/demo_figures"
 
 echo "demo.sh: outputs:" >&2

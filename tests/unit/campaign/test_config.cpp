@@ -177,6 +177,8 @@ TEST(CampaignConfig, CollisionConfigConvertsUnitsOnce) {
     doc["threads_per_worker"] = 3;
     doc["max_steps"] = 1000;
     doc["snapshots"] = {{"tasks", {156}}, {"every_us", 0.25}};
+    doc["clamp_dissipation"] = "plastic_work";
+    doc["restore_event_overshoot"] = false;
     const CampaignConfig c = parse_config(doc);
     const TaskIndex index{0, 1, 1, 0};  // frictional_tvis6, v = 10^1.1, B² = 0 → task 156
     ASSERT_EQ(c.grid().flatten(index), ((0 * 4 + 1) * 11 + 1) * 13 + 0);
@@ -190,6 +192,8 @@ TEST(CampaignConfig, CollisionConfigConvertsUnitsOnce) {
     EXPECT_DOUBLE_EQ(cc.end.floor, 1.5e-6);  // 1.5 µs
     EXPECT_EQ(cc.end.c, 4.0);
     EXPECT_EQ(cc.max_steps, 1000);
+    EXPECT_EQ(cc.simulation.clamp_dissipation, ClampDissipation::PlasticWork);
+    EXPECT_FALSE(cc.simulation.restore_event_overshoot);
     EXPECT_DOUBLE_EQ(cc.frame_interval, 0.25e-6);  // task 156 is listed
     EXPECT_EQ(collision_config(c, TaskIndex{0, 1, 1, 1}).frame_interval, 0.0);  // task 157 is not
     EXPECT_THROW((void)collision_config(c, TaskIndex{0, 4, 0, 0}), std::out_of_range);
@@ -283,6 +287,9 @@ std::vector<Malformed> malformed_configs() {
          "/material/poisson_ratio", "(-1, 0.5)"},
         {"unknown material key", "/material/colour", "white", "/material/colour", "unknown key"},
         {"unknown model key", "/models/0/frction", true, "/models/0/frction", "unknown key"},
+        {"unknown clamp booking", "/clamp_dissipation", "plastic", "/clamp_dissipation",
+         "plastic_work"},
+        {"clamp booking not a string", "/clamp_dissipation", 1, "/clamp_dissipation", "string"},
         {"friction not a boolean", "/models/0/friction", "yes", "/models/0/friction",
          "true or false"},
         {"missing required key", "/seed", erase, "/seed", "required"},
