@@ -274,23 +274,7 @@ int aggregate_main(std::span<char*> args) {
 }  // namespace
 
 int run_aggregate(std::span<char*> args) {
-    const std::string name = aggregate_spec().name;
-    auto report = [&](std::string_view message) {
-        if (!message.starts_with(name)) std::cerr << name << ": ";
-        std::cerr << message << '\n';
-    };
-    try {
-        return aggregate_main(args);
-    } catch (const UsageError& e) {
-        report(e.what());
-        return 2;
-    } catch (const ConfigError& e) {
-        report(e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        report(std::string("failed: ") + e.what());
-        return 1;
-    }
+    return run_guarded(aggregate_spec().name, [&] { return aggregate_main(args); });
 }
 
 }  // namespace dem::campaign

@@ -3,7 +3,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
+
+#include "engine/core/errors.hpp"
 
 namespace dem::campaign {
 
@@ -111,6 +114,28 @@ std::string help_text(const CommandSpec& spec) {
         os << "  --help                     this text\n";
     }
     return os.str();
+}
+
+int run_guarded(const std::string& name, const std::function<int()>& body) {
+    auto report = [&](const std::string& message) {
+        if (message.rfind(name, 0) != 0) std::cerr << name << ": ";
+        std::cerr << message << '\n';
+    };
+    try {
+        return body();
+    } catch (const UsageError& e) {
+        report(e.what());
+        return 2;
+    } catch (const ConfigError& e) {
+        report(e.what());
+        return 2;
+    } catch (const SimulationError& e) {
+        report(std::string("the simulation failed: ") + e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        report(std::string("failed: ") + e.what());
+        return 1;
+    }
 }
 
 void require(bool ok, const std::string& flag, const std::string& value, const std::string& rule) {

@@ -6,6 +6,7 @@
  */
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -57,6 +58,12 @@ ParsedArgs parse_args(std::span<char*> args, const CommandSpec& spec);
 
 /// The --help text of a command.
 std::string help_text(const CommandSpec& spec);
+
+/// Runs a subcommand's body and turns what it throws into design.md §2's exit codes, with
+/// the message on stderr prefixed by `name` ("dustdem collide"): UsageError and
+/// dem::ConfigError → 2; dem::SimulationError ("the simulation failed: …") and any other
+/// exception ("failed: …") → 1. Returns the body's own code otherwise.
+int run_guarded(const std::string& name, const std::function<int()>& body);
 
 /// Throws UsageError "--<flag> = <value> is not allowed: <rule>" unless ok.
 void require(bool ok, const std::string& flag, const std::string& value, const std::string& rule);

@@ -475,26 +475,7 @@ int collide_main(std::span<char*> args) {
 }  // namespace
 
 int run_collide(std::span<char*> args) {
-    const std::string name = collide_spec().name;
-    auto report = [&](std::string_view message) {
-        if (!message.starts_with(name)) std::cerr << name << ": ";
-        std::cerr << message << '\n';
-    };
-    try {
-        return collide_main(args);
-    } catch (const UsageError& e) {
-        report(e.what());
-        return 2;
-    } catch (const ConfigError& e) {
-        report(e.what());
-        return 2;
-    } catch (const SimulationError& e) {
-        report(std::string("the simulation failed: ") + e.what());
-        return 1;
-    } catch (const std::exception& e) {
-        report(std::string("failed: ") + e.what());
-        return 1;
-    }
+    return run_guarded(collide_spec().name, [&] { return collide_main(args); });
 }
 
 }  // namespace dem::campaign
