@@ -28,10 +28,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs(const Simulat
 
 bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
     // Ids are the set-up order: target 0 … N_tar−1, then projectile.
-    const auto& keys = sim.contacts().keys();
-    const auto& states = sim.contacts().states();
-    for (std::size_t e = 0; e < keys.size(); ++e) {
-        if (states[e].in_contact && keys[e].lo < n_tar && keys[e].hi >= n_tar) return true;
+    for (const PairKey& k : sim.live_contacts()) {
+        if (k.lo < n_tar && k.hi >= n_tar) return true;
     }
     return false;
 }

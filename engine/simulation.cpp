@@ -71,8 +71,10 @@ void validate_state(const InitialState& s) {
     }
 }
 
-/// Storage order by the Morton code of each particle's cell (edge `cell` [m]), ties by index.
-std::vector<std::size_t> morton_order(const std::vector<Vec3>& x, double cell) {
+/// Storage order by the Morton code of each particle's cell (edge `cell` [m]), ties by id
+/// (`id` empty: ids are the input indices).
+std::vector<std::size_t> morton_order(const std::vector<Vec3>& x, const std::vector<ParticleId>& id,
+                                      double cell) {
     Vec3 lo = x[0];
     for (const Vec3& p : x) lo = lo.cwiseMin(p);
     auto spread = [](std::uint64_t v) {  // 21 bits → every third bit of 63
@@ -92,7 +94,11 @@ std::vector<std::size_t> morton_order(const std::vector<Vec3>& x, double cell) {
                         spread(static_cast<std::uint64_t>(c.z())) << 2,
                     k};
     }
-    std::sort(keyed.begin(), keyed.end());
+    // Ties by id, so the order depends on the particles, not on the order they came in.
+    auto id_of = [&](std::size_t k) { return id.empty() ? static_cast<ParticleId>(k) : id[k]; };
+    std::sort(keyed.begin(), keyed.end(), [&](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first < b.first : id_of(a.second) < id_of(b.second);
+    });
     std::vector<std::size_t> order(x.size());
     for (std::size_t k = 0; k < x.size(); ++k) order[k] = keyed[k].second;
     return order;
@@ -120,9 +126,11 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     neighbor_cutoff_ = 2.0 * r1 + constants_.critical_compression + skin;
     half_skin2_ = 0.25 * skin * skin;
 
-    // Store particles in Morton (Z-curve) order of their cells, so that contact partners sit
-    // close in memory; results do not depend on storage order (tests/physics/test_invariance).
-    const std::vector<std::size_t> order = morton_order(state.position, 2.0 * r1);
+    // Store particles in Morton (Z-curve) order of their cells, ties by id: contact partners
+    // sit close in memory, and the order is canonical (the same whatever order the particles
+    // came in), so contacts can be keyed and summed by storage index and stay independent of
+    // the input order (tests/physics/test_invariance).
+    const std::vector<std::size_t> order = morton_order(state.position, state.id, 2.0 * r1);
     particles_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
         const std::size_t from = order[k];
@@ -133,6 +141,8 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     }
     index_of_id_.resize(n);
     for (std::size_t k = 0; k < n; ++k) index_of_id_[particles_.id[k]] = static_cast<std::uint32_t>(k);
+    storage_index_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) storage_index_[k] = static_cast<std::uint32_t>(k);
     rotation_.assign(model_.is_frictionless() ? 0 : n, Mat3::Identity());
 
     rebuild_neighbors();
@@ -153,7 +163,9 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
 }
 
 void Simulation::rebuild_neighbors() {
-    grid_.find_pairs(particles_.position, particles_.id, index_of_id_, neighbor_cutoff_, threads_,
+    // Keys are storage-index pairs: contacts of one region of space are then neighbours in
+    // the table, which keeps each thread's particles in its own cache.
+    grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
                      candidates_);
     table_.rebuild(candidates_, particles_.size());
     entry_forces_.resize(table_.size());
@@ -256,8 +268,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             const auto e = static_cast<std::size_t>(chunk_bad_entry_[c]);
             std::ostringstream os;
             os << "non-finite contact force at step " << steps_ << " (t = " << time_
-               << " s) between particles " << table_.keys()[e].lo << " and "
-               << table_.keys()[e].hi;
+               << " s) between particles " << particles_.id[table_.keys()[e].lo] << " and "
+               << particles_.id[table_.keys()[e].hi];
             throw SimulationError(os.str());
         }
     }
@@ -408,8 +420,12 @@ std::vector<PairKey> Simulation::live_contacts() const {
     std::vector<PairKey> out;
     const auto& states = table_.states();
     for (std::size_t e = 0; e < table_.size(); ++e) {
-        if (states[e].in_contact) out.push_back(table_.keys()[e]);
+        if (!states[e].in_contact) continue;
+        const ParticleId a = particles_.id[table_.keys()[e].lo];
+        const ParticleId b = particles_.id[table_.keys()[e].hi];
+        out.push_back(a < b ? PairKey{a, b} : PairKey{b, a});
     }
+    std::sort(out.begin(), out.end());
     return out;
 }
 

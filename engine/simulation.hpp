@@ -79,6 +79,7 @@ public:
     const Particles& particles() const { return particles_; }
     /// Storage index of particle `id`.
     std::uint32_t index_of(ParticleId id) const { return index_of_id_[id]; }
+    /// The contact table; its keys are storage-index pairs (see particles()).
     const ContactTable& contacts() const { return table_; }
     const MaterialConstants& constants() const { return constants_; }
     const ContactModel& model() const { return model_; }
@@ -111,6 +112,7 @@ private:
 
     Particles particles_;
     std::vector<std::uint32_t> index_of_id_;
+    std::vector<std::uint32_t> storage_index_;  ///< 0 … N−1: contact keys are storage indices
     std::vector<Vec3> position_at_rebuild_;
     std::vector<Mat3> rotation_;  ///< per particle, this step's exp(Δt [ω]×)
     CellGrid grid_;

@@ -320,10 +320,8 @@ int dry_run(const CampaignConfig& config, const std::string& file, bool file_exi
     // collision start to add to the cost (the approach over the 0.5 r1 gap is short).
     const auto n_tar = static_cast<std::uint32_t>(config.n_tar());
     const auto touching = [n_tar](const Simulation& sim) {
-        const auto& keys = sim.contacts().keys();
-        const auto& states = sim.contacts().states();
-        for (std::size_t e = 0; e < keys.size(); ++e) {
-            if (states[e].in_contact && keys[e].lo < n_tar && keys[e].hi >= n_tar) return true;
+        for (const PairKey& k : sim.live_contacts()) {  // ids: target first, then projectile
+            if (k.lo < n_tar && k.hi >= n_tar) return true;
         }
         return false;
     };

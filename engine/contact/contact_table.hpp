@@ -1,9 +1,10 @@
 #pragma once
 /**
  * ContactTable: the candidate pairs proposed by the neighbour search, each with its contact
- * history (style.md §6). Entries are sorted by PairKey of stable ids, so iterating in entry
- * order fixes the order of every force sum: results do not depend on storage order or on the
- * number of threads.
+ * history (style.md §6). Entries are sorted by PairKey, so iterating in entry order fixes the
+ * order of every force sum. Simulation keys pairs by storage index, which it fixes at
+ * construction in a canonical order (Morton cell, then id): results then depend neither on
+ * the order particles were given in nor on the number of threads.
  *
  * rebuild(candidates) merges a new sorted candidate list in O(n): a pair already present
  * keeps its state, a new one starts from the default state, and a pair that is no longer a
