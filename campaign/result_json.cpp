@@ -118,6 +118,10 @@ void write_file_atomically(const std::string& path, std::string_view text) {
             throw IoError("cannot write '" + temporary + "' (writing '" + path + "')");
         }
     }
+    move_into_place(temporary, path);
+}
+
+void move_into_place(const std::string& temporary, const std::string& path) {
     std::error_code error;
     std::filesystem::rename(temporary, path, error);
     if (error) {

@@ -83,6 +83,10 @@ std::string json_text(const nlohmann::ordered_json& j);
  *  reason. */
 void write_file_atomically(const std::string& path, std::string_view text);
 
+/// Renames a finished `temporary` file to `path` (the last step of an atomic write); on
+/// failure removes `temporary` and throws dem::IoError naming both.
+void move_into_place(const std::string& temporary, const std::string& path);
+
 /** Why an output file cannot be created at `path`, or nothing if it can: the path is empty
  *  or a folder, or its folder does not exist or is not writable. For checking an output
  *  flag before any work is done. */

@@ -132,13 +132,7 @@ void write_hdf5(const std::string& path, const BpcaAggregate& aggregate,
                                  bonds.data(), "1", path, "/");
         if (file.close() < 0) throw_hdf5_error("H5Fclose", path, "/");
     }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        const std::string reason = error.message();
-        std::filesystem::remove(temporary, error);
-        throw IoError("cannot rename '" + temporary + "' to '" + path + "': " + reason);
-    }
+    move_into_place(temporary, path);
 }
 
 /// Extended XYZ (the format OVITO and ASE read): line 1 the count, line 2 key=value pairs,
