@@ -143,7 +143,6 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     for (std::size_t k = 0; k < n; ++k) index_of_id_[particles_.id[k]] = static_cast<std::uint32_t>(k);
     storage_index_.resize(n);
     for (std::size_t k = 0; k < n; ++k) storage_index_[k] = static_cast<std::uint32_t>(k);
-    rotation_.assign(model_.is_frictionless() ? 0 : n, Mat3::Identity());
 
     rebuild_neighbors();
     // Initial contacts: every pair within 2 r1, with zero spring displacements.
@@ -157,6 +156,8 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
             states[e].pointer_hi = n_c;
             states[e].normal = n_c;
             states[e].twist = 0.0;
+            states[e].contact_ratio_sqrt =
+                NormalJkr::sqrt_contact_ratio((2.0 * r1 - sep.norm()) / constants_.equilibrium_compression);
         }
     }
     compute_forces(0.0, false, false);
@@ -206,8 +207,10 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                 const std::uint32_t i = lo[e];
                 const std::uint32_t j = hi[e];
                 if (rotate_pointers && s.in_contact) {
-                    s.pointer_lo = unit_again(rotation_[i] * s.pointer_lo);
-                    s.pointer_hi = unit_again(rotation_[j] * s.pointer_hi);
+                    // Each pointer turns with its particle by the half-step ω over Δt
+                    // (physics.md §5.2); ω is not kicked again until the gather below.
+                    s.pointer_lo = unit_again(cayley_rotate(dt * w[i], s.pointer_lo));
+                    s.pointer_hi = unit_again(cayley_rotate(dt * w[j], s.pointer_hi));
                 }
                 PairMotion motion{x[i] - x[j], v[i] - v[j],
                                   frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};
@@ -341,7 +344,6 @@ void Simulation::step() {
         if (!frictionless) {
             Vec3& omega = particles_.angular_velocity[p];
             omega += h_over_i * particles_.torque[p];
-            rotation_[p] = cayley_rotation(dt * omega);
         }
         if (!finite(particles_.position[p])) first_bad = std::min(first_bad, p);
         max_move2 = std::max(max_move2, (particles_.position[p] - position_at_rebuild_[p]).squaredNorm());

@@ -114,7 +114,6 @@ private:
     std::vector<std::uint32_t> index_of_id_;
     std::vector<std::uint32_t> storage_index_;  ///< 0 … N−1: contact keys are storage indices
     std::vector<Vec3> position_at_rebuild_;
-    std::vector<Mat3> rotation_;  ///< per particle, this step's exp(Δt [ω]×)
     CellGrid grid_;
     std::vector<Candidate> candidates_;
     ContactTable table_;

@@ -169,7 +169,10 @@ inline double pointer_springs_energy(const ContactModel& m, const Vec3& n_i, con
     }
 
     const bool created = !s.in_contact;
-    const double x = jkr.sqrt_contact_ratio_at(delta);  // sqrt(a/a0) [1]
+    // sqrt(a/a0) [1] by Newton from the last step's root, at creation from the root at δ = 0.
+    const double x = NormalJkr::sqrt_contact_ratio_from(
+        delta / jkr.compression0, created ? NormalJkr::sqrt_contact_ratio_at_touch() : s.contact_ratio_sqrt);
+    s.contact_ratio_sqrt = x;
     if (created) {
         // Creation at first touch [physics.md §2.2]; pointers n_i = −n_c, n_j = +n_c (§3.0).
         s.in_contact = true;

@@ -10,10 +10,13 @@
  * A pair becomes a contact when δ ≥ 0 and stays one until δ < −δ_c; between those events
  * the force follows this branch (valid for δ ≥ −δ_c, i.e. q = δ/δ0 ≥ −(9/16)^(1/3)).
  *
- * Inversion in closed form (physics.md §2.3), with x = sqrt(a/a0), q = δ/δ0, solving
- * 3x⁴ − 2x − q = 0:
- *   Δ = 1/1296 + q³/729,  y = cbrt(1/36 + √Δ) + cbrt(1/36 − √Δ),
- *   s = √(2y),  x = ½ [ s + √(−2y + 4/(3s)) ].
+ * Inversion (physics.md §2.3), with x = sqrt(a/a0), q = δ/δ0, solving 3x⁴ − 2x − q = 0:
+ *   closed form  Δ = 1/1296 + q³/729,  y = cbrt(1/36 + √Δ) + cbrt(1/36 − √Δ),
+ *                s = √(2y),  x = ½ [ s + √(−2y + 4/(3s)) ];
+ *   Newton       x ← x − (3x⁴ − 2x − q)/(12x³ − 2).
+ * The step loop runs Newton from each contact's previous root (one division, usually);
+ * the closed form starts it where there is no previous root, and Newton polishes it, since
+ * as written it loses digits near q = 0 and at large q.
  *
  * [Johnson1971] K. L. Johnson, K. Kendall, A. D. Roberts, Proc. R. Soc. Lond. A 324, 301
  *               (1971), doi:10.1098/rspa.1971.0141.
@@ -26,6 +29,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "engine/contact/material.hpp"
 
@@ -59,15 +63,70 @@ struct NormalJkr {
                 c.equilibrium_compression, c.critical_compression};
     }
 
-    /// x = sqrt(a/a0) for dimensionless compression q = δ/δ0 ≥ −(9/16)^(1/3) [1].
-    /// Rounding just below the limit is clamped to it (Δ ≥ 0, inner root ≥ 0).
-    static double sqrt_contact_ratio(double q) {
+    /// The closed form of physics.md §2.3 as written, x = sqrt(a/a0) for q = δ/δ0 ≥ q_min [1].
+    /// Rounding just below the limit is clamped to it (Δ ≥ 0, inner root ≥ 0). Measured
+    /// against the quartic, it is exact to ~3e-16 for −0.5 ≤ q ≤ 2 but not near first touch
+    /// (1/36 − √Δ cancels: 6e-7 relative at q ~ 1e-6) nor at large q (−2y + 4/(3s) cancels:
+    /// 2e-14 at q = 20); sqrt_contact_ratio() polishes it.
+    static double closed_form_sqrt_contact_ratio(double q) {
         const double disc = std::max(0.0, 1.0 / 1296.0 + q * q * q / 729.0);  // Δ [1]
         const double root = std::sqrt(disc);
         const double y = detail::cube_root(1.0 / 36.0 + root) + detail::cube_root(1.0 / 36.0 - root);
         const double s = std::sqrt(2.0 * y);
         // −2y + 4/(3s) → 0 at q_min, where rounding can make it a tiny negative number.
         return 0.5 * (s + std::sqrt(std::max(0.0, -2.0 * y + 4.0 / (3.0 * s))));
+    }
+
+    /// Below this q Newton is not used: f′(x) = 12x³ − 2 → 0 towards q_min = −0.825, which
+    /// slows Newton and widens its error bound; the closed form is safe there (§2.3).
+    static constexpr double newton_q_min = -0.75;
+    /// Newton stops once a correction |Δx| is below this [1]. The error after a step is
+    /// C Δx² with C = f″/(2f′) = 18x²/(12x³ − 2) ≤ 5.4 for q ≥ −0.75 (x ≥ 0.66), so the
+    /// root is then exact to 5.4 · (2e-9)² ≈ 2e-17, below one ulp of x ∈ [0.66, ∞).
+    static constexpr double newton_tolerance = 2e-9;
+    static constexpr int newton_max_steps = 6;
+
+    /// x = sqrt(a/a0) for q = δ/δ0 ≥ q_min, exact to about an ulp [1]: the closed form,
+    /// polished above newton_q_min by Newton (which converges from it in one or two steps).
+    static double sqrt_contact_ratio(double q) {
+        const double x = closed_form_sqrt_contact_ratio(q);
+        if (q < newton_q_min) return x;
+        const double polished = newton(q, x);
+        return std::isnan(polished) ? x : polished;
+    }
+
+    /// x = sqrt(a/a0) for q ≥ q_min by Newton started from `x_start`, e.g. the previous
+    /// step's root [1]. A contact's q moves little per step, so this usually costs one
+    /// division where the closed form costs ~10 divisions and roots. Near q_min, from a start
+    /// on the wrong side of the turning point (12x³ ≤ 2), or when Newton has not converged
+    /// in newton_max_steps steps, sqrt_contact_ratio() answers instead.
+    static double sqrt_contact_ratio_from(double q, double x_start) {
+        if (q >= newton_q_min) {
+            const double x = newton(q, x_start);
+            if (!std::isnan(x)) return x;
+        }
+        return sqrt_contact_ratio(q);
+    }
+
+    /// x at q = 0, first touch: 3x⁴ = 2x, x = (2/3)^(1/3) [1]; Newton's start at creation.
+    static double sqrt_contact_ratio_at_touch() { return 0.8735804647362989; }
+
+    /// Newton on f(x) = 3x⁴ − 2x − q (physics.md §2.3, method 2), x ← x − f(x)/f′(x), from
+    /// x; NaN if it meets f′ ≤ 0 or has not converged in newton_max_steps [1].
+    static double newton(double q, double x) {
+        for (int k = 0; k < newton_max_steps; ++k) {
+            const double slope = 12.0 * x * x * x - 2.0;  // f′(x) [1]
+            if (!(slope > 0.0)) break;
+            const double step = newton_step(q, x, slope);
+            x -= step;
+            if (std::abs(step) < newton_tolerance) return x;
+        }
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+
+    /// The Newton correction f(x)/f′(x) for f = 3x⁴ − 2x − q, given slope = f′(x) [1].
+    static double newton_step(double q, double x, double slope) {
+        return (3.0 * x * x * x * x - 2.0 * x - q) / slope;
     }
 
     /// x = sqrt(a/a0) at compression δ [m] (δ ≥ −δ_c).

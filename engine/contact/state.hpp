@@ -14,6 +14,7 @@ struct ContactState {
     Vec3 pointer_hi = Vec3::Zero();  ///< n_j, space frame, unit [1]
     Vec3 normal = Vec3::Zero();      ///< n_c at the last evaluation (twist midpoint) [1]
     double twist = 0.0;              ///< φ [rad]
+    double contact_ratio_sqrt = 0.0;  ///< x = sqrt(a/a0) at the last evaluation, Newton's start [1]
     bool in_contact = false;         ///< JKR hysteresis: created at δ ≥ 0, lives to δ < −δ_c
 };
 

@@ -12,7 +12,8 @@
  * pointer is rotated by its particle's rotation over the step. rotation_matrix() is the
  * exact exp(Δt [ω_half]×) (Rodrigues' formula); cayley_rotation() is the Cayley transform
  * (I − [θ/2]×)⁻¹(I + [θ/2]×): exactly orthogonal, equal to exp([θ]×) up to O(|θ|³), i.e. a
- * second-order step, without trigonometry. The step loop uses the Cayley form; with
+ * second-order step, without trigonometry. The step loop uses the Cayley form, applied to
+ * each pointer directly from the half-step ω (cayley_rotate); with
  * |θ| = |ω|Δt ≲ 1e-2 their difference (|θ|³/12 ≈ 1e-7 rad per step) is far below the
  * O(Δt²) error of the scheme itself.
  */
@@ -54,6 +55,14 @@ inline Mat3 cayley_rotation(const Vec3& theta) {
         h.z(), 0.0, -h.x(),   //
         -h.y(), h.x(), 0.0;
     return Mat3::Identity() + s * (k + k * k);
+}
+
+/// cayley_rotation(θ) applied to n without forming the matrix: with h = θ/2,
+/// R n = n + 2/(1 + |h|²) (h × n + h × (h × n)).
+inline Vec3 cayley_rotate(const Vec3& theta, const Vec3& n) {
+    const Vec3 h = 0.5 * theta;
+    const Vec3 hn = h.cross(n);
+    return n + (2.0 / (1.0 + h.squaredNorm())) * (hn + h.cross(hn));
 }
 
 }  // namespace dem

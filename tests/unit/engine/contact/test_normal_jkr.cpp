@@ -53,6 +53,79 @@ TEST(NormalJkr, InversionSolvesTheQuarticToRoundOff) {
     }
 }
 
+/// Error of a root x of 3x⁴ − 2x − q, relative to x, estimated as |f(x)| / (f′(x) x) with
+/// f evaluated in long double (x86 80-bit: its own rounding is ~1e-19, far below a double's ulp).
+double root_error(double q, double x) {
+    const long double xl = x;
+    const long double f = 3.0L * xl * xl * xl * xl - 2.0L * xl - static_cast<long double>(q);
+    const long double slope = 12.0L * xl * xl * xl - 2.0L;
+    return static_cast<double>(std::fabs(f / (slope * xl)));
+}
+
+TEST(NormalJkr, WarmStartedNewtonIsExactToAnUlpFromAnyNearbyStart) {
+    // The step loop starts Newton from the last step's root. Starts from roots at q ± dq
+    // (dq up to 0.5, far more than a contact moves in one step at 100 m/s) and from x = 1
+    // must land on the root to round-off: 2.3e-16 relative is about one ulp of x (the bound
+    // C Δx² of normal_jkr.hpp is 2e-17, plus the last step's own rounding), and so agree
+    // with the polished closed form to well within the 1e-13 physics.md §2.3 quotes.
+    if (sizeof(long double) <= sizeof(double)) GTEST_SKIP() << "long double is no wider than double here";
+    // Below newton_q_min the closed form answers (next test).
+    for (double q = NormalJkr::newton_q_min; q < 100.0; q += 0.0173) {
+        const double closed = NormalJkr::sqrt_contact_ratio(q);
+        for (const double dq : {-0.5, -1e-2, -1e-5, 0.0, 1e-5, 1e-2, 0.5}) {
+            const double start = NormalJkr::sqrt_contact_ratio(std::max(q_min, q + dq));
+            const double x = NormalJkr::sqrt_contact_ratio_from(q, start);
+            ASSERT_LE(root_error(q, x), 2.3e-16) << "q = " << q << ", start from q + " << dq;
+            ASSERT_NEAR(x, closed, 1e-13 * closed) << "q = " << q << ", start from q + " << dq;
+        }
+        const double from_one = NormalJkr::sqrt_contact_ratio_from(q, 1.0);
+        ASSERT_LE(root_error(q, from_one), 2.3e-16) << "q = " << q << ", start from x = 1";
+    }
+}
+
+TEST(Regression, InversionIsExactToAnUlpNearFirstTouchAndAtLargeCompression) {
+    // The closed form as written loses digits where its terms cancel: 1/36 − √Δ near q = 0
+    // (relative error ~6e-7 at q ~ 1e-6, i.e. at every contact creation) and −2y + 4/(3s)
+    // at large q (2e-14 at q = 20). Found while adding the Newton path; the polish fixes it.
+    if (sizeof(long double) <= sizeof(double)) GTEST_SKIP() << "long double is no wider than double here";
+    double closed_worst = 0.0;
+    for (double a = 1e-12; a < 1e3; a *= 1.07) {
+        for (const double q : {a, -std::min(a, 0.75)}) {
+            const double x = NormalJkr::sqrt_contact_ratio(q);
+            ASSERT_LE(root_error(q, x), 2.3e-16) << "q = " << q;
+            closed_worst = std::max(closed_worst, root_error(q, NormalJkr::closed_form_sqrt_contact_ratio(q)));
+        }
+    }
+    // The defect this pins is real: the unpolished closed form is far off somewhere.
+    EXPECT_GT(closed_worst, 1e-10);
+}
+
+TEST(NormalJkr, WarmStartedNewtonFallsBackWhereNewtonIsUnsafe) {
+    // From a start at or below the turning point x = 6^(-1/3) (the root's wrong side, or the
+    // unset 0 of a fresh state) or too far away to converge in newton_max_steps, the
+    // polished closed form answers, exact to an ulp as above; below newton_q_min (f′ → 0)
+    // the closed form answers unchanged.
+    if (sizeof(long double) <= sizeof(double)) GTEST_SKIP() << "long double is no wider than double here";
+    const double x_turn = std::cbrt(1.0 / 6.0);
+    for (const double q : {-0.75, -0.5, 0.0, 3.0, 50.0}) {
+        for (const double start : {0.0, 0.3, x_turn, 1e6}) {
+            EXPECT_LE(root_error(q, NormalJkr::sqrt_contact_ratio_from(q, start)), 2.3e-16)
+                << "q = " << q << ", start " << start;
+        }
+    }
+    for (const double q : {q_min, -0.8, -0.76}) {
+        for (const double start : {0.0, x_turn, 0.7, 1.0}) {
+            EXPECT_EQ(NormalJkr::sqrt_contact_ratio_from(q, start), NormalJkr::sqrt_contact_ratio(q))
+                << "q = " << q << ", start " << start;
+        }
+    }
+}
+
+TEST(NormalJkr, NewtonStartAtCreationIsTheRootAtFirstTouch) {
+    // 3x⁴ = 2x at q = 0, so x = (2/3)^(1/3); the constant is written to 16 digits.
+    EXPECT_NEAR(NormalJkr::sqrt_contact_ratio_at_touch(), std::cbrt(2.0 / 3.0), 2e-16);
+}
+
 TEST(NormalJkr, ForceAtEquilibriumCreationMaximumAttractionAndBreaking) {
     const double F_c = jkr.pull_off_force;  // [N]
     EXPECT_NEAR(jkr.force(jkr.sqrt_contact_ratio_at(jkr.compression0)), 0.0, 1e-12 * F_c);
