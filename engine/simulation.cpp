@@ -20,6 +20,12 @@ constexpr std::size_t chunk_size = 2048;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
+/// All nine components finite, tested on their sum: a NaN or an infinity in any component
+/// makes the sum non-finite (inf − inf is NaN), and finite forces cannot overflow it.
+bool finite(const ContactForces& f) {
+    return std::isfinite((f.force_lo + f.torque_lo + f.torque_hi).sum());
+}
+
 /// A vector within round-off of unit length (a unit vector after an orthogonal rotation)
 /// brought back to unit length without a square root: n (3 − |n|²)/2 is the first Newton
 /// step for 1/|n|, exact to O((|n|² − 1)²) ≈ 1e-32.
@@ -169,7 +175,8 @@ void Simulation::rebuild_neighbors() {
     grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
                      candidates_);
     table_.rebuild(candidates_, particles_.size());
-    entry_forces_.resize(table_.size());
+    slot_force_.resize(2 * table_.size());
+    slot_torque_.resize(model_.is_frictionless() ? 0 : 2 * table_.size());
     const std::size_t n_chunks = (table_.size() + chunk_size - 1) / chunk_size;
     chunk_tally_.resize(n_chunks);
     chunk_bad_entry_.resize(n_chunks);
@@ -184,6 +191,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const std::size_t n_chunks = chunk_tally_.size();
     const auto& lo = table_.lo_index();
     const auto& hi = table_.hi_index();
+    const auto& lo_slot = table_.lo_slot();
+    const auto& hi_slot = table_.hi_slot();
     auto& states = table_.states();
     const bool frictionless = model_.is_frictionless();
     const auto& x = particles_.position;
@@ -192,6 +201,7 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const auto& f_old = particles_.force;  // F(t), overwritten only by the gather below
     const bool predict_velocity = model_.damping.has_value() && kick;
     const double h_over_m_predict = 0.5 * dt / constants_.mass;
+    const ContactForces no_forces{};
 
 #pragma omp parallel num_threads(threads_)
     {
@@ -220,46 +230,42 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                 }
                 const bool was_in_contact = s.in_contact;
                 const ContactForces f = evaluate(model_, motion, dt, s, tally);
-                if (bad < 0 && !(finite(f.force_lo) && finite(f.torque_lo) && finite(f.torque_hi))) {
+                if (bad < 0 && !finite(f)) {
                     bad = static_cast<std::int64_t>(e);
                 }
+                // The slots hold F(t + Δt) for the next opening kick. Created: acts from
+                // then on, and the event takes it out of this closing kick. Broken: acts in
+                // this closing kick only, through the event.
+                const bool broken = was_in_contact && !s.in_contact;
                 if (was_in_contact != s.in_contact) {
-                    // Created: acts from the next opening kick, so it is taken out of this
-                    // closing kick. Broken: acts in this closing kick only.
                     events.push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
-                    entry_forces_[e] = s.in_contact ? f : ContactForces{};
-                } else {
-                    entry_forces_[e] = f;
+                }
+                const ContactForces& acting = broken ? no_forces : f;
+                slot_force_[lo_slot[e]] = acting.force_lo;
+                slot_force_[hi_slot[e]] = -acting.force_lo;
+                if (!frictionless) {
+                    slot_torque_[lo_slot[e]] = acting.torque_lo;
+                    slot_torque_[hi_slot[e]] = acting.torque_hi;
                 }
             }
             chunk_tally_[c] = tally;
             chunk_bad_entry_[c] = bad;
         }
 
-        // Gather in the fixed entry order of each particle's adjacency list.
-        const auto& offsets = table_.adjacency_offsets();
-        const auto& adjacency = table_.adjacency();
+        // Gather each particle's slots, in the fixed entry order the table laid them out in.
+        const auto& offsets = table_.slot_offsets();
         const double h_over_m = 0.5 * dt / constants_.mass;
         const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
         const std::size_t n = particles_.size();
 #pragma omp for schedule(static)
         for (std::size_t p = 0; p < n; ++p) {
             Vec3 force = Vec3::Zero();
-            Vec3 torque = Vec3::Zero();
-            for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
-                const std::uint32_t code = adjacency[k];
-                const ContactForces& f = entry_forces_[code >> 1];
-                if (code & 1U) {
-                    force -= f.force_lo;
-                    torque += f.torque_hi;
-                } else {
-                    force += f.force_lo;
-                    torque += f.torque_lo;
-                }
-            }
+            for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) force += slot_force_[k];
             particles_.force[p] = force;
             if (kick) particles_.velocity[p] += h_over_m * force;
             if (!frictionless) {
+                Vec3 torque = Vec3::Zero();
+                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) torque += slot_torque_[k];
                 particles_.torque[p] = torque;
                 if (kick) particles_.angular_velocity[p] += h_over_i * torque;
             }

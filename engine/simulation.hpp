@@ -117,7 +117,8 @@ private:
     CellGrid grid_;
     std::vector<Candidate> candidates_;
     ContactTable table_;
-    std::vector<ContactForces> entry_forces_;
+    std::vector<Vec3> slot_force_;   ///< per force slot (ContactTable::slot_offsets) [N]
+    std::vector<Vec3> slot_torque_;  ///< per force slot, frictional models only [N m]
     std::vector<ContactTally> chunk_tally_;
     std::vector<std::int64_t> chunk_bad_entry_;
     /// A contact created or broken during this step's force evaluation.

@@ -50,13 +50,13 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
         ++offsets_[hi_index_[e] + 1];
     }
     for (std::size_t p = 0; p < n_particles; ++p) offsets_[p + 1] += offsets_[p];
-    adjacency_.resize(2 * n_new);
+    lo_slot_.resize(n_new);
+    hi_slot_.resize(n_new);
     std::vector<std::uint32_t>& fill = new_fill_;
     fill.assign(offsets_.begin(), offsets_.end() - 1);
     for (std::size_t e = 0; e < n_new; ++e) {
-        const auto code = static_cast<std::uint32_t>(2 * e);
-        adjacency_[fill[lo_index_[e]]++] = code;
-        adjacency_[fill[hi_index_[e]]++] = code + 1;
+        lo_slot_[e] = fill[lo_index_[e]]++;
+        hi_slot_[e] = fill[hi_index_[e]]++;
     }
 }
 

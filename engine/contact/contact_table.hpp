@@ -9,7 +9,8 @@
  * rebuild(candidates) merges a new sorted candidate list in O(n): a pair already present
  * keeps its state, a new one starts from the default state, and a pair that is no longer a
  * candidate is dropped, which is legal only if it is not in contact (checked always: the
- * neighbour cutoff must cover 2 r1 + δ_c + skin).
+ * neighbour cutoff must cover 2 r1 + δ_c + skin). It also lays out each particle's force
+ * slots (slot_offsets).
  */
 
 #include <cstddef>
@@ -44,11 +45,14 @@ public:
     std::vector<ContactState>& states() { return states_; }
     const std::vector<ContactState>& states() const { return states_; }
 
-    /// Adjacency in CSR form: the entries of storage index p are
-    /// adjacency()[adjacency_offsets()[p] … adjacency_offsets()[p+1]), in entry order; each
-    /// is an entry index times 2, plus 1 when p is the entry's hi particle.
-    const std::vector<std::uint32_t>& adjacency_offsets() const { return offsets_; }
-    const std::vector<std::uint32_t>& adjacency() const { return adjacency_; }
+    /// Force slots in CSR form, two per entry: particle p owns the slots
+    /// [slot_offsets()[p], slot_offsets()[p+1]), one for each of its entries in entry order.
+    /// Entry e's contributions to its lo and hi particles go to lo_slot()[e] and hi_slot()[e];
+    /// summing each particle's slots in order is then a sequential read, and the order of
+    /// every force sum is fixed by the table alone.
+    const std::vector<std::uint32_t>& slot_offsets() const { return offsets_; }
+    const std::vector<std::uint32_t>& lo_slot() const { return lo_slot_; }
+    const std::vector<std::uint32_t>& hi_slot() const { return hi_slot_; }
 
     /// Number of entries in contact.
     std::size_t count_in_contact() const;
@@ -57,7 +61,7 @@ private:
     std::vector<PairKey> keys_;
     std::vector<std::uint32_t> lo_index_, hi_index_;
     std::vector<ContactState> states_;
-    std::vector<std::uint32_t> offsets_, adjacency_;
+    std::vector<std::uint32_t> offsets_, lo_slot_, hi_slot_;
     // Scratch for rebuild, kept to avoid reallocating.
     std::vector<PairKey> new_keys_;
     std::vector<ContactState> new_states_;

@@ -37,16 +37,14 @@ TEST(ContactTable, DroppingALiveContactIsAnError) {
     }
 }
 
-TEST(ContactTable, AdjacencyListsEveryEntryOfEachParticleInEntryOrder) {
+TEST(ContactTable, ForceSlotsListEveryEntryOfEachParticleInEntryOrder) {
     ContactTable t;
     t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3);
-    const auto& off = t.adjacency_offsets();
-    const auto& adj = t.adjacency();
-    ASSERT_EQ(off, (std::vector<std::uint32_t>{0, 2, 4, 6}));
-    // codes: 2·entry, +1 when the particle is the entry's hi.
-    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 0, adj.begin() + 2), (std::vector<std::uint32_t>{0, 2}));
-    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 2, adj.begin() + 4), (std::vector<std::uint32_t>{1, 4}));
-    EXPECT_EQ(std::vector<std::uint32_t>(adj.begin() + 4, adj.begin() + 6), (std::vector<std::uint32_t>{3, 5}));
+    ASSERT_EQ(t.slot_offsets(), (std::vector<std::uint32_t>{0, 2, 4, 6}));
+    // Particle 0: entries 0, 1 as lo; particle 1: entry 0 as hi, entry 2 as lo; particle 2:
+    // entries 1, 2 as hi — each particle's slots in entry order.
+    EXPECT_EQ(t.lo_slot(), (std::vector<std::uint32_t>{0, 1, 3}));
+    EXPECT_EQ(t.hi_slot(), (std::vector<std::uint32_t>{2, 4, 5}));
 }
 
 }  // namespace
