@@ -203,6 +203,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const double h_over_m_predict = 0.5 * dt / constants_.mass;
     const ContactForces no_forces{};
 
+    const double t_start = omp_get_wtime();
+    double t_contacts_done = t_start;
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)
@@ -252,6 +254,9 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             chunk_bad_entry_[c] = bad;
         }
 
+        // After the loop's barrier: every thread has finished its contacts.
+#pragma omp master
+        t_contacts_done = omp_get_wtime();
         // Gather each particle's slots, in the fixed entry order the table laid them out in.
         const auto& offsets = table_.slot_offsets();
         const double h_over_m = 0.5 * dt / constants_.mass;
@@ -272,6 +277,7 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         }
     }
 
+    const double t_gathered = omp_get_wtime();
     for (std::size_t c = 0; c < n_chunks; ++c) {
         if (chunk_bad_entry_[c] >= 0) {
             const auto e = static_cast<std::size_t>(chunk_bad_entry_[c]);
@@ -305,6 +311,9 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             }
         }
     }
+    times_.contacts += t_contacts_done - t_start;
+    times_.gather += t_gathered - t_contacts_done;
+    times_.events += omp_get_wtime() - t_gathered;
 }
 
 void Simulation::restore_overshoot(std::uint32_t i, std::uint32_t j, bool created) {
@@ -333,6 +342,7 @@ void Simulation::restore_overshoot(std::uint32_t i, std::uint32_t j, bool create
 }
 
 void Simulation::step() {
+    const double t_start = omp_get_wtime();
     const double dt = dt_;
     const double h_over_m = 0.5 * dt / constants_.mass;
     const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
@@ -361,10 +371,13 @@ void Simulation::step() {
         throw SimulationError(os.str());
     }
 
+    const double t_drifted = omp_get_wtime();
+    times_.integrate += t_drifted - t_start;
     ++steps_since_rebuild_;
     if (max_move2 > half_skin2_ ||
         (config_.rebuild_interval > 0 && steps_since_rebuild_ >= config_.rebuild_interval)) {
         rebuild_neighbors();
+        times_.neighbor_search += omp_get_wtime() - t_drifted;
     }
     compute_forces(dt, !frictionless, true);
     ++steps_;

@@ -39,6 +39,16 @@ public:
     virtual void on_progress(const Progress& progress, const Simulation& simulation) = 0;
 };
 
+/// Wall time [s] spent in each phase of step() since construction; a profile any run can
+/// afford (a few clock reads per step). The phases add up to the step loop's time.
+struct StepTimes {
+    double integrate = 0.0;        ///< opening kick and drift, per particle [s]
+    double neighbor_search = 0.0;  ///< cell-list rebuilds and contact-table merges [s]
+    double contacts = 0.0;         ///< per-contact evaluate(): JKR, drag, springs, pointers [s]
+    double gather = 0.0;           ///< per-particle force sums and closing kick [s]
+    double events = 0.0;           ///< event-consistent kicks, ledger sums, checks [s]
+};
+
 /// Initial state of a system: per particle, in storage order. Empty velocity or angular
 /// velocity means zero; empty ids means ids 0 … N−1 in storage order.
 struct InitialState {
@@ -91,6 +101,7 @@ public:
     /// config.particles_per_thread particles.
     int threads() const { return threads_; }
     std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+    const StepTimes& step_times() const { return times_; }
     Progress progress() const;
 
 private:
@@ -130,6 +141,7 @@ private:
     std::vector<std::vector<ContactEvent>> chunk_events_;
 
     ContactTally accumulated_;
+    StepTimes times_;
     double time_ = 0.0;
     std::int64_t steps_ = 0;
     std::int64_t steps_since_rebuild_ = 0;

@@ -44,7 +44,11 @@ const CommandSpec& bench_spec() {
         "the contact counting are not timed). Prints JSON {model, n_tot, steps, threads,\n"
         "contacts_mean, particle_steps_per_s, ns_per_contact_step, wall_s}: contacts_mean is\n"
         "the mean number of live contacts after each timed step, particle_steps_per_s =\n"
-        "N K / wall_s, ns_per_contact_step = 1e9 wall_s / (contacts_mean K).",
+        "N K / wall_s, ns_per_contact_step = 1e9 wall_s / (contacts_mean K). phase_s splits\n"
+        "the timed steps' wall time [s] by phase (engine/simulation.hpp, StepTimes):\n"
+        "integrate (opening kick, drift), neighbor_search (rebuilds), contacts (every pair's\n"
+        "JKR, drag and springs), gather (force sums, closing kick), events (contact\n"
+        "creation and breaking kicks, ledger sums).",
         {},
         {
             {"n-tot", "N", "total monomers, even, >= 2 (default 20000)"},
@@ -141,6 +145,7 @@ int bench_main(std::span<char*> args) {
     }
 
     using Clock = std::chrono::steady_clock;
+    const StepTimes times_before = sim.step_times();
     Clock::duration stepping{};
     double contacts_sum = 0.0;
     Clock::time_point last_report = Clock::now();
@@ -175,6 +180,12 @@ int bench_main(std::span<char*> args) {
     j["particle_steps_per_s"] = static_cast<double>(n_tot) * k_steps / wall_s;
     j["ns_per_contact_step"] = contacts_mean > 0.0 ? 1e9 * wall_s / (contacts_mean * k_steps) : 0.0;
     j["wall_s"] = wall_s;
+    const StepTimes& times = sim.step_times();
+    j["phase_s"] = {{"integrate", times.integrate - times_before.integrate},
+                    {"neighbor_search", times.neighbor_search - times_before.neighbor_search},
+                    {"contacts", times.contacts - times_before.contacts},
+                    {"gather", times.gather - times_before.gather},
+                    {"events", times.events - times_before.events}};
     std::cout << json_text(j) << std::flush;
     return 0;
 }

@@ -35,6 +35,27 @@ TEST_F(Bench, PrintsTimingsOfASmallCollision) {
     EXPECT_TRUE(files().empty());
 }
 
+TEST_F(Bench, PhaseTimesSplitTheTimedSteps) {
+    const auto r = dustdem("bench --n-tot 200 --steps 30 --threads 1 --model frictional_tvis0");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::ordered_json::parse(r.out);
+    ASSERT_TRUE(j.contains("phase_s")) << r.out;
+    double sum = 0.0;
+    for (const char* phase : {"integrate", "neighbor_search", "contacts", "gather", "events"}) {
+        ASSERT_TRUE(j["phase_s"].contains(phase)) << phase;
+        const double t = j["phase_s"][phase].get<double>();
+        EXPECT_GE(t, 0.0) << phase;
+        sum += t;
+    }
+    // The phases are timed inside step(), the wall time around it: the sum cannot exceed it
+    // (1 µs of slack for clock rounding), and the untimed gaps between phases are a few
+    // instructions, so even on a loaded machine the sum is well over half of it.
+    const double wall = j["wall_s"].get<double>();
+    EXPECT_LE(sum, wall + 1e-6);
+    EXPECT_GE(sum, 0.5 * wall);
+    EXPECT_GT(j["phase_s"]["contacts"].get<double>(), 0.0);
+}
+
 TEST_F(Bench, BadFlagsAreExit2) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"--steps 0", "--steps = 0"},
