@@ -147,7 +147,7 @@ inline double pointer_springs_energy(const ContactModel& m, const Vec3& n_i, con
     if (!s.in_contact && d2 > contact_distance * contact_distance) return out;
 
     const double d = std::sqrt(d2);                  // centre distance [m]
-    const Vec3 n_c = motion.separation / d;          // contact normal, hi → lo [1]
+    const Vec3 n_c = (1.0 / d) * motion.separation;  // contact normal, hi → lo [1]
     const double delta = contact_distance - d;       // compression δ [m]
 
     if (s.in_contact && delta < -jkr.critical_compression) {
@@ -225,7 +225,8 @@ inline double pointer_springs_energy(const ContactModel& m, const Vec3& n_i, con
     if (m.rolling) m.rolling->add(n_i, n_j, out.torque_lo, out.torque_hi);
     if (m.twisting) {
         if (!created && dt > 0.0) {
-            const Vec3 n_mid = (s.normal + n_c).normalized();  // n_c at the half step [1]
+            const Vec3 sum = s.normal + n_c;
+            const Vec3 n_mid = (1.0 / std::sqrt(sum.squaredNorm())) * sum;  // n_c at the half step [1]
             s.twist += dt * motion.angular_velocity.dot(n_mid);  // physics.md §3.3
         }
         const double phi0 = s.twist;
