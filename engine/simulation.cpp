@@ -265,15 +265,21 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
 #pragma omp for schedule(static)
         for (std::size_t p = 0; p < n; ++p) {
             Vec3 force = Vec3::Zero();
-            for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) force += slot_force_[k];
-            particles_.force[p] = force;
-            if (kick) particles_.velocity[p] += h_over_m * force;
-            if (!frictionless) {
+            if (frictionless) {
+                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) force += slot_force_[k];
+            } else {
+                // One loop for both sums: a slot count the branch predictor cannot learn
+                // costs one mispredicted exit per particle, not two.
                 Vec3 torque = Vec3::Zero();
-                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) torque += slot_torque_[k];
+                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
+                    force += slot_force_[k];
+                    torque += slot_torque_[k];
+                }
                 particles_.torque[p] = torque;
                 if (kick) particles_.angular_velocity[p] += h_over_i * torque;
             }
+            particles_.force[p] = force;
+            if (kick) particles_.velocity[p] += h_over_m * force;
         }
     }
 
