@@ -1,7 +1,10 @@
 // The `dustdem` executable: parse the subcommand and dispatch (design.md §2).
 // Exit codes: 0 success, 2 bad usage or bad input, 1 failure while running.
 
+#include <malloc.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <span>
 #include <string_view>
 
@@ -27,6 +30,15 @@ void print_help() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // glibc raises its mmap threshold each time a large block is freed, after which the
+    // engine's large arrays (reallocated as the contact table grows) come from the heap and
+    // their freed space stays resident: collide at N_tot = 100,000 peaked at 113 MB after
+    // 5000 steps against 91 MB with a fixed threshold. A fixed threshold returns every
+    // freed array of ≥ 128 KiB to the system; the extra mmap calls happen only when arrays
+    // grow. Explicit tunables (MALLOC_MMAP_THRESHOLD_, GLIBC_TUNABLES) still take precedence.
+    if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr && std::getenv("GLIBC_TUNABLES") == nullptr) {
+        mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    }
     if (argc < 2) {
         print_help();
         return 2;
