@@ -14,9 +14,13 @@
 namespace dem {
 namespace {
 
-/// Contacts are summed in chunks of this many entries, then the chunks in order: the sums
-/// do not depend on how entries are split among threads.
-constexpr std::size_t chunk_size = 2048;
+/// Contacts are evaluated, and their ledger increments summed, in chunks: the entries whose
+/// lo particle is one of this many consecutive storage indices. The chunks are then summed
+/// in order. Chunk boundaries depend on the particle count only, never on the threads or
+/// on which candidate pairs the neighbour list holds (a candidate out of contact adds
+/// nothing), so neither changes a sum. Small enough to balance two threads well
+/// (2048-entry chunks left one thread 15 % more work at N_tot = 20,000).
+constexpr std::size_t chunk_particles = 256;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
@@ -177,7 +181,7 @@ void Simulation::rebuild_neighbors() {
     table_.rebuild(candidates_, particles_.size());
     slot_force_.resize(2 * table_.size());
     slot_torque_.resize(model_.is_frictionless() ? 0 : 2 * table_.size());
-    const std::size_t n_chunks = (table_.size() + chunk_size - 1) / chunk_size;
+    const std::size_t n_chunks = (particles_.size() + chunk_particles - 1) / chunk_particles;
     chunk_tally_.resize(n_chunks);
     chunk_bad_entry_.resize(n_chunks);
     chunk_events_.resize(n_chunks);
@@ -187,8 +191,9 @@ void Simulation::rebuild_neighbors() {
 }
 
 void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
-    const std::size_t n_entries = table_.size();
     const std::size_t n_chunks = chunk_tally_.size();
+    const std::size_t n_particles = particles_.size();
+    const auto& lo_offsets = table_.lo_offsets();
     const auto& lo = table_.lo_index();
     const auto& hi = table_.hi_index();
     const auto& lo_slot = table_.lo_slot();
@@ -213,8 +218,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             std::int64_t bad = -1;
             std::vector<ContactEvent>& events = chunk_events_[c];
             events.clear();
-            const std::size_t end = std::min(n_entries, (c + 1) * chunk_size);
-            for (std::size_t e = c * chunk_size; e < end; ++e) {
+            const std::size_t end = lo_offsets[std::min(n_particles, (c + 1) * chunk_particles)];
+            for (std::size_t e = lo_offsets[c * chunk_particles]; e < end; ++e) {
                 ContactState& s = states[e];
                 const std::uint32_t i = lo[e];
                 const std::uint32_t j = hi[e];

@@ -58,6 +58,10 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
         lo_slot_[e] = fill[lo_index_[e]]++;
         hi_slot_[e] = fill[hi_index_[e]]++;
     }
+
+    lo_offsets_.assign(n_particles + 1, 0);
+    for (std::size_t e = 0; e < n_new; ++e) ++lo_offsets_[lo_index_[e] + 1];
+    for (std::size_t p = 0; p < n_particles; ++p) lo_offsets_[p + 1] += lo_offsets_[p];
 }
 
 std::size_t ContactTable::count_in_contact() const {

@@ -54,6 +54,10 @@ public:
     const std::vector<std::uint32_t>& lo_slot() const { return lo_slot_; }
     const std::vector<std::uint32_t>& hi_slot() const { return hi_slot_; }
 
+    /// For a table keyed by storage index (as Simulation keys it; entries are then sorted by
+    /// lo_index): the entries of lo particle p are [lo_offsets()[p], lo_offsets()[p+1]).
+    const std::vector<std::uint32_t>& lo_offsets() const { return lo_offsets_; }
+
     /// Number of entries in contact.
     std::size_t count_in_contact() const;
 
@@ -61,7 +65,7 @@ private:
     std::vector<PairKey> keys_;
     std::vector<std::uint32_t> lo_index_, hi_index_;
     std::vector<ContactState> states_;
-    std::vector<std::uint32_t> offsets_, lo_slot_, hi_slot_;
+    std::vector<std::uint32_t> offsets_, lo_slot_, hi_slot_, lo_offsets_;
     // Scratch for rebuild, kept to avoid reallocating.
     std::vector<PairKey> new_keys_;
     std::vector<ContactState> new_states_;

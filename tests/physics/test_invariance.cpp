@@ -16,6 +16,8 @@ const MaterialConstants ice = MaterialConstants::from(Material::ice());
 constexpr std::int64_t steps = 3000;
 
 InitialState oblique() { return test::cluster_collision(120, 30.0, 6e-7, ice, 11); }
+/// 800 particles: several of Simulation's 256-particle ledger chunks, split between threads.
+InitialState oblique_several_chunks() { return test::cluster_collision(400, 30.0, 6e-7, ice, 11); }
 
 /// Positions, velocities and angular velocities by id, after `steps` steps.
 struct Final {
@@ -79,7 +81,8 @@ TEST(Invariance, RebuildingNeighboursEveryStepGivesBitwiseEqualTrajectory) {
     auto every_step = test::ice_config(true);
     every_step.rebuild_interval = 1;
     const auto when_needed = test::ice_config(true);
-    expect_bitwise_equal(run(when_needed, oblique()), run(every_step, oblique()), "rebuild");
+    expect_bitwise_equal(run(when_needed, oblique_several_chunks()),
+                         run(every_step, oblique_several_chunks()), "rebuild");
 }
 
 TEST(Invariance, OneAndTwoThreadsGiveBitwiseEqualResults) {
@@ -87,8 +90,9 @@ TEST(Invariance, OneAndTwoThreadsGiveBitwiseEqualResults) {
         auto one = test::ice_config(friction, 6e-12);
         auto two = one;
         two.threads = 2;
-        two.particles_per_thread = 0;  // 240 particles: force the second thread
-        expect_bitwise_equal(run(one, oblique()), run(two, oblique()), "threads");
+        two.particles_per_thread = 0;  // 800 particles: force the second thread
+        expect_bitwise_equal(run(one, oblique_several_chunks()), run(two, oblique_several_chunks()),
+                             "threads");
     }
 }
 

@@ -47,5 +47,12 @@ TEST(ContactTable, ForceSlotsListEveryEntryOfEachParticleInEntryOrder) {
     EXPECT_EQ(t.hi_slot(), (std::vector<std::uint32_t>{2, 4, 5}));
 }
 
+TEST(ContactTable, LoOffsetsDelimitEachParticlesEntriesAsLo) {
+    ContactTable t;
+    t.rebuild({pair(0, 1), pair(0, 3), pair(2, 3)}, 4);
+    // Particle 0 is lo of entries 0 and 1, particle 1 of none, 2 of entry 2, 3 of none.
+    EXPECT_EQ(t.lo_offsets(), (std::vector<std::uint32_t>{0, 2, 2, 3, 3}));
+}
+
 }  // namespace
 }  // namespace dem
