@@ -106,7 +106,7 @@ public:
 
 private:
     void rebuild_neighbors();
-    /// Forces and torques of every contact into the per-entry arrays, then the per-particle
+    /// Forces and torques of every contact into its two force slots, then the per-particle
     /// gather; with kick = true also the closing half kick. dt = 0 for the initial evaluation.
     void compute_forces(double dt, bool rotate_pointers, bool kick);
     /// Normal impulse returning an event's overshoot energy to the pair (i, j) (storage
