@@ -166,8 +166,6 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
             states[e].pointer_hi = n_c;
             states[e].normal = n_c;
             states[e].twist = 0.0;
-            states[e].contact_ratio_sqrt =
-                NormalJkr::sqrt_contact_ratio((2.0 * r1 - sep.norm()) / constants_.equilibrium_compression);
         }
     }
     compute_forces(0.0, false, false);
@@ -205,7 +203,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const auto& w = particles_.angular_velocity;
     const auto& f_old = particles_.force;  // F(t), overwritten only by the gather below
     const bool predict_velocity = model_.damping.has_value() && kick;
-    const double h_over_m_predict = 0.5 * dt / constants_.mass;
+    const double h_over_m = 0.5 * dt / constants_.mass;              // ½Δt/m1 [s kg^-1]
+    const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;  // ½Δt/I1 [s kg^-1 m^-2]
     const ContactForces no_forces{};
 
     const double t_start = omp_get_wtime();
@@ -233,7 +232,7 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                                   frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};
                 if (predict_velocity) {
                     // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1: second order (physics.md §4).
-                    motion.velocity += h_over_m_predict * (f_old[i] - f_old[j]);
+                    motion.velocity += h_over_m * (f_old[i] - f_old[j]);
                 }
                 const bool was_in_contact = s.in_contact;
                 const ContactForces f = evaluate(model_, motion, dt, s, tally);
@@ -264,8 +263,6 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         t_contacts_done = omp_get_wtime();
         // Gather each particle's slots, in the fixed entry order the table laid them out in.
         const auto& offsets = table_.slot_offsets();
-        const double h_over_m = 0.5 * dt / constants_.mass;
-        const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
         const std::size_t n = particles_.size();
 #pragma omp for schedule(static)
         for (std::size_t p = 0; p < n; ++p) {
@@ -305,8 +302,6 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     if (kick) {
         // Event-consistent closing kick (see evaluate() in engine/contact/model.hpp), applied in
         // entry order so the result is independent of the thread count.
-        const double h_over_m = 0.5 * dt / constants_.mass;
-        const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;
         for (std::size_t c = 0; c < n_chunks; ++c) {
             for (const ContactEvent& ev : chunk_events_[c]) {
                 const double sign = ev.created ? -1.0 : 1.0;

@@ -45,11 +45,16 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
     states_.swap(new_states_);
 
     offsets_.assign(n_particles + 1, 0);
+    lo_offsets_.assign(n_particles + 1, 0);
     for (std::size_t e = 0; e < n_new; ++e) {
         ++offsets_[lo_index_[e] + 1];
         ++offsets_[hi_index_[e] + 1];
+        ++lo_offsets_[lo_index_[e] + 1];
     }
-    for (std::size_t p = 0; p < n_particles; ++p) offsets_[p + 1] += offsets_[p];
+    for (std::size_t p = 0; p < n_particles; ++p) {
+        offsets_[p + 1] += offsets_[p];
+        lo_offsets_[p + 1] += lo_offsets_[p];
+    }
     lo_slot_.resize(n_new);
     hi_slot_.resize(n_new);
     std::vector<std::uint32_t>& fill = new_fill_;
@@ -59,9 +64,6 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
         hi_slot_[e] = fill[hi_index_[e]]++;
     }
 
-    lo_offsets_.assign(n_particles + 1, 0);
-    for (std::size_t e = 0; e < n_new; ++e) ++lo_offsets_[lo_index_[e] + 1];
-    for (std::size_t p = 0; p < n_particles; ++p) lo_offsets_[p + 1] += lo_offsets_[p];
 }
 
 std::size_t ContactTable::count_in_contact() const {

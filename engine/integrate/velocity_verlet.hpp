@@ -10,12 +10,11 @@
  *
  * Spheres have isotropic inertia, so ω needs no orientation to integrate and each contact
  * pointer is rotated by its particle's rotation over the step. rotation_matrix() is the
- * exact exp(Δt [ω_half]×) (Rodrigues' formula); cayley_rotation() is the Cayley transform
- * (I − [θ/2]×)⁻¹(I + [θ/2]×): exactly orthogonal, equal to exp([θ]×) up to O(|θ|³), i.e. a
- * second-order step, without trigonometry. The step loop uses the Cayley form, applied to
- * each pointer directly from the half-step ω (cayley_rotate); with
- * |θ| = |ω|Δt ≲ 1e-2 their difference (|θ|³/12 ≈ 1e-7 rad per step) is far below the
- * O(Δt²) error of the scheme itself.
+ * exact exp(Δt [ω_half]×) (Rodrigues' formula); cayley_rotate() applies the Cayley transform
+ * (I − [θ/2]×)⁻¹(I + [θ/2]×) to a vector: exactly orthogonal, equal to exp([θ]×) up to
+ * O(|θ|³), i.e. a second-order step, without trigonometry. The step loop uses the Cayley
+ * form on each pointer, straight from the half-step ω; with |θ| = |ω|Δt ≲ 1e-2 the two
+ * differ by |θ|³/12 ≈ 1e-7 rad per step, far below the O(Δt²) error of the scheme itself.
  */
 
 #include <cmath>
@@ -45,20 +44,9 @@ inline Mat3 rotation_matrix(const Vec3& theta) {
     return Mat3::Identity() + a * k + b * (k * k);
 }
 
-/// Cayley rotation for rotation vector θ [rad]: R = I + 2/(1 + |h|²) ([h]× + [h]×²) with
-/// h = θ/2. Orthogonal to round-off; approximates exp([θ]×) to O(|θ|³).
-inline Mat3 cayley_rotation(const Vec3& theta) {
-    const Vec3 h = 0.5 * theta;
-    const double s = 2.0 / (1.0 + h.squaredNorm());
-    Mat3 k;
-    k << 0.0, -h.z(), h.y(),  //
-        h.z(), 0.0, -h.x(),   //
-        -h.y(), h.x(), 0.0;
-    return Mat3::Identity() + s * (k + k * k);
-}
-
-/// cayley_rotation(θ) applied to n without forming the matrix: with h = θ/2,
-/// R n = n + 2/(1 + |h|²) (h × n + h × (h × n)).
+/// The Cayley rotation for rotation vector θ [rad] applied to n, without forming the matrix
+/// R = I + 2/(1 + |h|²) ([h]× + [h]×²), h = θ/2: R n = n + 2/(1 + |h|²) (h × n + h × (h × n)).
+/// Orthogonal to round-off; approximates exp([θ]×) n to O(|θ|³).
 inline Vec3 cayley_rotate(const Vec3& theta, const Vec3& n) {
     const Vec3 h = 0.5 * theta;
     const Vec3 hn = h.cross(n);
