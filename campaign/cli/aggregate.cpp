@@ -189,17 +189,10 @@ int aggregate_main(std::span<char*> args) {
         std::cout << help_text(spec);
         return 0;
     }
-    std::vector<std::string> problems;
-    auto collect = [&](auto&& check) {
-        try {
-            check();
-        } catch (const UsageError& e) {
-            problems.emplace_back(e.what());
-        }
-    };
+    Problems problems;
     std::int64_t n = 0;
     std::int64_t seed = 0;
-    collect([&] {
+    problems.collect([&] {
         const auto value = parsed.integer("n");
         if (!value) throw UsageError("--n is required: the number of monomers");
         n = *value;
@@ -207,7 +200,7 @@ int aggregate_main(std::span<char*> args) {
                 *parsed.text("n"),
                 "it must be an integer in [1, " + std::to_string(max_bpca_particles) + "]");
     });
-    collect([&] {
+    problems.collect([&] {
         const auto value = parsed.integer("seed");
         if (!value) throw UsageError("--seed is required: the master seed (an integer >= 0)");
         seed = *value;
@@ -216,7 +209,7 @@ int aggregate_main(std::span<char*> args) {
     std::optional<OutFormat> format;
     const std::string out = parsed.text("out").value_or("");
     if (parsed.has("out")) {
-        collect([&] {
+        problems.collect([&] {
             for (const auto& e : out_extensions) {
                 if (out.size() > e.extension.size() && out.ends_with(e.extension)) {
                     format = e.format;
@@ -228,12 +221,7 @@ int aggregate_main(std::span<char*> args) {
             if (const auto problem = output_path_problem(out)) require(false, "out", out, *problem);
         });
     }
-    if (!problems.empty()) {
-        if (problems.size() == 1) throw UsageError(problems.front());
-        std::string message = std::to_string(problems.size()) + " problems:";
-        for (const auto& problem : problems) message += "\n  " + problem;
-        throw UsageError(message);
-    }
+    problems.throw_if_any();
 
     const Material material = Material::ice();
     const MaterialConstants constants = MaterialConstants::from(material);

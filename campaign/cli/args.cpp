@@ -142,4 +142,12 @@ void require(bool ok, const std::string& flag, const std::string& value, const s
     if (!ok) throw UsageError("--" + flag + " = " + value + " is not allowed: " + rule);
 }
 
+void Problems::throw_if_any() const {
+    if (messages_.empty()) return;
+    if (messages_.size() == 1) throw UsageError(messages_.front());
+    std::string message = std::to_string(messages_.size()) + " problems:";
+    for (const auto& problem : messages_) message += "\n  " + problem;
+    throw UsageError(message);
+}
+
 }  // namespace dem::campaign

@@ -12,7 +12,10 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "engine/core/errors.hpp"
 
 namespace dem::campaign {
 
@@ -67,5 +70,27 @@ int run_guarded(const std::string& name, const std::function<int()>& body);
 
 /// Throws UsageError "--<flag> = <value> is not allowed: <rule>" unless ok.
 void require(bool ok, const std::string& flag, const std::string& value, const std::string& rule);
+
+/// Collects problems so that one run reports every bad setting at once.
+class Problems {
+public:
+    void add(std::string message) { messages_.push_back(std::move(message)); }
+    /// Runs `f`, turning a UsageError or dem::ConfigError into a problem.
+    template <class F>
+    void collect(F&& f) {
+        try {
+            f();
+        } catch (const UsageError& e) {
+            add(e.what());
+        } catch (const ConfigError& e) {
+            add(e.what());
+        }
+    }
+    /// Throws one UsageError: the problem itself, or "N problems:" and one per line.
+    void throw_if_any() const;
+
+private:
+    std::vector<std::string> messages_;
+};
 
 }  // namespace dem::campaign

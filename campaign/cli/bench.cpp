@@ -66,31 +66,24 @@ int bench_main(std::span<char*> args) {
         std::cout << help_text(spec);
         return 0;
     }
-    std::vector<std::string> problems;
-    auto collect = [&](auto&& check) {
-        try {
-            check();
-        } catch (const UsageError& e) {
-            problems.emplace_back(e.what());
-        }
-    };
+    Problems problems;
     std::int64_t n_tot = 20000;
     std::int64_t steps = 2000;
     std::int64_t threads = 0;
     std::string model = "frictional_tvis0";
     const auto max_n_tot = static_cast<std::int64_t>(2 * max_bpca_particles);
-    collect([&] {
+    problems.collect([&] {
         n_tot = parsed.integer("n-tot").value_or(n_tot);
         require(n_tot >= 2 && n_tot % 2 == 0 && n_tot <= max_n_tot, "n-tot",
                 parsed.text("n-tot").value_or(""),
                 "N_tot must be an even integer in [2, " + std::to_string(max_n_tot) + "]");
     });
-    collect([&] {
+    problems.collect([&] {
         steps = parsed.integer("steps").value_or(steps);
         require(steps >= 1 && steps <= 1'000'000'000, "steps", parsed.text("steps").value_or(""),
                 "it must be an integer in [1, 1000000000]");
     });
-    collect([&] {
+    problems.collect([&] {
         threads = parsed.integer("threads").value_or(threads);
         require(threads >= 0 && threads <= max_threads, "threads",
                 parsed.text("threads").value_or(""),
@@ -99,15 +92,10 @@ int bench_main(std::span<char*> args) {
     });
     model = parsed.text("model").value_or(model);
     const ModelPreset* preset = find_model_preset(model);
-    collect([&] {
+    problems.collect([&] {
         require(preset != nullptr, "model", model, "use one of " + model_preset_names());
     });
-    if (!problems.empty()) {
-        if (problems.size() == 1) throw UsageError(problems.front());
-        std::string message = std::to_string(problems.size()) + " problems:";
-        for (const auto& problem : problems) message += "\n  " + problem;
-        throw UsageError(message);
-    }
+    problems.throw_if_any();
 
     SimulationConfig config;
     config.friction = preset->friction;

@@ -105,39 +105,17 @@ struct CollideRequest {
     bool restore_event_overshoot = true;                               ///< SimulationConfig's
 };
 
-/// Collects problems so that one run reports every bad setting at once.
-class Problems {
+/// The shared collector, plus the check that names a setting by where it came from.
+class SettingProblems : public Problems {
 public:
-    void add(std::string message) { messages_.push_back(std::move(message)); }
     template <class T>
     void check(bool ok, const Setting<T>& s, const std::string& rule) {
         if (!ok) add(s.where + " = " + s.text + " is not allowed: " + rule);
     }
-    /// Runs `f`, turning a UsageError or ConfigError into a problem.
-    template <class F>
-    void collect(F&& f) {
-        try {
-            f();
-        } catch (const UsageError& e) {
-            add(e.what());
-        } catch (const ConfigError& e) {
-            add(e.what());
-        }
-    }
-    void throw_if_any() const {
-        if (messages_.empty()) return;
-        if (messages_.size() == 1) throw UsageError(messages_.front());
-        std::string message = std::to_string(messages_.size()) + " problems:";
-        for (const auto& problem : messages_) message += "\n  " + problem;
-        throw UsageError(message);
-    }
-
-private:
-    std::vector<std::string> messages_;
 };
 
 /// Reads the --config file into `request`, collecting every problem.
-void apply_config(const std::string& path, CollideRequest& request, Problems& problems) {
+void apply_config(const std::string& path, CollideRequest& request, SettingProblems& problems) {
     std::ifstream in(path);
     if (!in) {
         problems.add("--config = " + path + " is not allowed: the file cannot be opened");
@@ -282,7 +260,7 @@ void apply_config(const std::string& path, CollideRequest& request, Problems& pr
 }
 
 /// Applies the command-line flags over `request`.
-void apply_flags(const ParsedArgs& args, CollideRequest& request, Problems& problems) {
+void apply_flags(const ParsedArgs& args, CollideRequest& request, SettingProblems& problems) {
     auto flag = [&](const char* name) { return "--" + std::string(name); };
     auto text_of = [&](const char* name) { return *args.text(name); };
     problems.collect([&] {
@@ -326,7 +304,7 @@ struct CollideJob {
     std::optional<std::string> snapshots;
 };
 
-CollideJob resolve(const CollideRequest& r, Problems& problems) {
+CollideJob resolve(const CollideRequest& r, SettingProblems& problems) {
     CollideJob job;
     const ModelPreset* preset = find_model_preset(r.model.value);
     problems.check(preset != nullptr, r.model, "use one of " + model_preset_names());
@@ -437,7 +415,7 @@ int collide_main(std::span<char*> args) {
         return 0;
     }
     CollideRequest request;
-    Problems problems;
+    SettingProblems problems;
     if (const auto config = parsed.text("config")) apply_config(*config, request, problems);
     apply_flags(parsed, request, problems);
     const CollideJob job = resolve(request, problems);
