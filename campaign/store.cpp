@@ -145,22 +145,29 @@ void write_int64_array_attribute(hid_t object_id, const char* name,
                  where);
 }
 
+/// The attribute `name` of `object_id`, open, or nothing if there is none.
+std::optional<AttributeHandle> open_attribute_if_any(hid_t object_id, const char* name,
+                                                     const std::string& file,
+                                                     const std::string& where) {
+    const htri_t exists = H5Aexists(object_id, name);
+    check_status(exists, "H5Aexists", file, where);
+    if (exists == 0) return std::nullopt;
+    return AttributeHandle(check_id(H5Aopen(object_id, name, H5P_DEFAULT), "H5Aopen", file, where));
+}
+
 /// The string attribute `name` of `object_id`, or nothing if there is none. Reads both
 /// variable- and fixed-length strings; throws if the attribute is not a string.
 std::optional<std::string> read_string_attribute(hid_t object_id, const char* name,
                                                  const std::string& file, std::string_view object) {
     const std::string where = std::string(object) + " attribute " + name;
-    const htri_t exists = H5Aexists(object_id, name);
-    check_status(exists, "H5Aexists", file, where);
-    if (exists == 0) return std::nullopt;
-    const AttributeHandle attribute(
-        check_id(H5Aopen(object_id, name, H5P_DEFAULT), "H5Aopen", file, where));
-    const DatatypeHandle type(check_id(H5Aget_type(attribute.get()), "H5Aget_type", file, where));
+    const std::optional<AttributeHandle> attribute = open_attribute_if_any(object_id, name, file, where);
+    if (!attribute) return std::nullopt;
+    const DatatypeHandle type(check_id(H5Aget_type(attribute->get()), "H5Aget_type", file, where));
     if (H5Tget_class(type.get()) != H5T_STRING) {
         throw IoError("campaign file '" + file + "': " + where + " is not a string");
     }
     const DataspaceHandle space(
-        check_id(H5Aget_space(attribute.get()), "H5Aget_space", file, where));
+        check_id(H5Aget_space(attribute->get()), "H5Aget_space", file, where));
     if (H5Sget_simple_extent_npoints(space.get()) != 1) {
         throw IoError("campaign file '" + file + "': " + where + " is not a single string");
     }
@@ -169,14 +176,14 @@ std::optional<std::string> read_string_attribute(hid_t object_id, const char* na
     if (is_variable > 0) {
         const DatatypeHandle memory = variable_string_type(file, where);
         char* data = nullptr;
-        check_status(H5Aread(attribute.get(), memory.get(), &data), "H5Aread", file, where);
+        check_status(H5Aread(attribute->get(), memory.get(), &data), "H5Aread", file, where);
         std::string value = data ? std::string(data) : std::string();
         H5free_memory(data);
         return value;
     }
     const std::size_t size = H5Tget_size(type.get());
     std::string buffer(size, '\0');
-    check_status(H5Aread(attribute.get(), type.get(), buffer.data()), "H5Aread", file, where);
+    check_status(H5Aread(attribute->get(), type.get(), buffer.data()), "H5Aread", file, where);
     return buffer.substr(0, buffer.find('\0'));
 }
 
@@ -184,19 +191,16 @@ std::optional<std::string> read_string_attribute(hid_t object_id, const char* na
 std::optional<std::int64_t> read_int64_attribute(hid_t object_id, const char* name,
                                                  const std::string& file, std::string_view object) {
     const std::string where = std::string(object) + " attribute " + name;
-    const htri_t exists = H5Aexists(object_id, name);
-    check_status(exists, "H5Aexists", file, where);
-    if (exists == 0) return std::nullopt;
-    const AttributeHandle attribute(
-        check_id(H5Aopen(object_id, name, H5P_DEFAULT), "H5Aopen", file, where));
-    const DatatypeHandle type(check_id(H5Aget_type(attribute.get()), "H5Aget_type", file, where));
+    const std::optional<AttributeHandle> attribute = open_attribute_if_any(object_id, name, file, where);
+    if (!attribute) return std::nullopt;
+    const DatatypeHandle type(check_id(H5Aget_type(attribute->get()), "H5Aget_type", file, where));
     const DataspaceHandle space(
-        check_id(H5Aget_space(attribute.get()), "H5Aget_space", file, where));
+        check_id(H5Aget_space(attribute->get()), "H5Aget_space", file, where));
     if (H5Tget_class(type.get()) != H5T_INTEGER || H5Sget_simple_extent_npoints(space.get()) != 1) {
         throw IoError("campaign file '" + file + "': " + where + " is not a single integer");
     }
     std::int64_t value = 0;
-    check_status(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), "H5Aread", file, where);
+    check_status(H5Aread(attribute->get(), H5T_NATIVE_INT64, &value), "H5Aread", file, where);
     return value;
 }
 
