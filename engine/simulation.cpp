@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include "engine/contact/contact_block.hpp"
 #include "engine/core/check.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/integrate/velocity_verlet.hpp"
@@ -23,17 +24,6 @@ namespace {
 constexpr std::size_t chunk_particles = 256;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
-
-/// All nine components finite, tested on their sum: a NaN or an infinity in any component
-/// makes the sum non-finite (inf − inf is NaN), and finite forces cannot overflow it.
-bool finite(const ContactForces& f) {
-    return std::isfinite((f.force_lo + f.torque_lo + f.torque_hi).sum());
-}
-
-/// A vector within round-off of unit length (a unit vector after an orthogonal rotation)
-/// brought back to unit length without a square root: n (3 − |n|²)/2 is the first Newton
-/// step for 1/|n|, exact to O((|n|² − 1)²) ≈ 1e-32.
-Vec3 unit_again(const Vec3& n) { return (0.5 * (3.0 - n.squaredNorm())) * n; }
 
 void validate_state(const InitialState& s) {
     const std::size_t n = s.position.size();
@@ -156,16 +146,17 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
 
     rebuild_neighbors();
     // Initial contacts: every pair within 2 r1, with zero spring displacements.
-    auto& states = table_.states();
     for (std::size_t e = 0; e < table_.size(); ++e) {
         const Vec3 sep = particles_.position[table_.lo_index()[e]] - particles_.position[table_.hi_index()[e]];
         if (sep.norm() <= 2.0 * r1) {
             const Vec3 n_c = sep.normalized();
-            states[e].in_contact = true;
-            states[e].pointer_lo = -n_c;
-            states[e].pointer_hi = n_c;
-            states[e].normal = n_c;
-            states[e].twist = 0.0;
+            ContactState s = table_.state(e);
+            s.in_contact = true;
+            s.pointer_lo = -n_c;
+            s.pointer_hi = n_c;
+            s.normal = n_c;
+            s.twist = 0.0;
+            table_.set_state(e, s);
         }
     }
     compute_forces(0.0, false, false);
@@ -205,10 +196,11 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const bool predict_velocity = model_.damping.has_value() && kick;
     const double h_over_m = 0.5 * dt / constants_.mass;              // ½Δt/m1 [s kg^-1]
     const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;  // ½Δt/I1 [s kg^-1 m^-2]
-    const ContactForces no_forces{};
 
     const double t_start = omp_get_wtime();
     double t_contacts_done = t_start;
+    const ContactPhaseInput input{x.data(), v.data(), w.data(), f_old.data(), lo.data(), hi.data(),
+                                  dt, rotate_pointers, predict_velocity, h_over_m};
 #pragma omp parallel num_threads(threads_)
     {
 #pragma omp for schedule(static)
@@ -217,43 +209,12 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             std::int64_t bad = -1;
             std::vector<ContactEvent>& events = chunk_events_[c];
             events.clear();
+            const ContactPhaseOutput output{slot_force_.data(),
+                                            frictionless ? nullptr : slot_torque_.data(),
+                                            lo_slot.data(), hi_slot.data(), &events, &tally, &bad};
+            const std::size_t begin = lo_offsets[c * chunk_particles];
             const std::size_t end = lo_offsets[std::min(n_particles, (c + 1) * chunk_particles)];
-            for (std::size_t e = lo_offsets[c * chunk_particles]; e < end; ++e) {
-                ContactState& s = states[e];
-                const std::uint32_t i = lo[e];
-                const std::uint32_t j = hi[e];
-                if (rotate_pointers && s.in_contact) {
-                    // Each pointer turns with its particle by the half-step ω over Δt
-                    // (physics.md §5.2); ω is not kicked again until the gather below.
-                    s.pointer_lo = unit_again(cayley_rotate(dt * w[i], s.pointer_lo));
-                    s.pointer_hi = unit_again(cayley_rotate(dt * w[j], s.pointer_hi));
-                }
-                PairMotion motion{x[i] - x[j], v[i] - v[j],
-                                  frictionless ? Vec3::Zero().eval() : (w[i] - w[j]).eval()};
-                if (predict_velocity) {
-                    // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1: second order (physics.md §4).
-                    motion.velocity += h_over_m * (f_old[i] - f_old[j]);
-                }
-                const bool was_in_contact = s.in_contact;
-                const ContactForces f = evaluate(model_, motion, dt, s, tally);
-                if (bad < 0 && !finite(f)) {
-                    bad = static_cast<std::int64_t>(e);
-                }
-                // The slots hold F(t + Δt) for the next opening kick. Created: acts from
-                // then on, and the event takes it out of this closing kick. Broken: acts in
-                // this closing kick only, through the event.
-                const bool broken = was_in_contact && !s.in_contact;
-                if (was_in_contact != s.in_contact) {
-                    events.push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
-                }
-                const ContactForces& acting = broken ? no_forces : f;
-                slot_force_[lo_slot[e]] = acting.force_lo;
-                slot_force_[hi_slot[e]] = -acting.force_lo;
-                if (!frictionless) {
-                    slot_torque_[lo_slot[e]] = acting.torque_lo;
-                    slot_torque_[hi_slot[e]] = acting.torque_hi;
-                }
-            }
+            evaluate_contacts(model_, states, begin, end, input, output);
             chunk_tally_[c] = tally;
             chunk_bad_entry_[c] = bad;
         }
@@ -423,11 +384,11 @@ EnergyLedger Simulation::ledger() const {
         l.kinetic_translational += 0.5 * m * particles_.velocity[p].squaredNorm();
         l.kinetic_rotational += 0.5 * inertia * particles_.angular_velocity[p].squaredNorm();
     }
-    const auto& states = table_.states();
+    const auto& in_contact = table_.states().in_contact;
     for (std::size_t e = 0; e < table_.size(); ++e) {
-        if (!states[e].in_contact) continue;
+        if (in_contact[e] == 0) continue;
         const Vec3 sep = particles_.position[table_.lo_index()[e]] - particles_.position[table_.hi_index()[e]];
-        l.potential += potential(model_, sep, states[e]);
+        l.potential += potential(model_, sep, table_.state(e));
     }
     l.dissipated = accumulated_.dissipated;
     l.connections = accumulated_.connections;
@@ -437,9 +398,9 @@ EnergyLedger Simulation::ledger() const {
 
 std::vector<PairKey> Simulation::live_contacts() const {
     std::vector<PairKey> out;
-    const auto& states = table_.states();
+    const auto& in_contact = table_.states().in_contact;
     for (std::size_t e = 0; e < table_.size(); ++e) {
-        if (!states[e].in_contact) continue;
+        if (in_contact[e] == 0) continue;
         const ParticleId a = particles_.id[table_.keys()[e].lo];
         const ParticleId b = particles_.id[table_.keys()[e].hi];
         out.push_back(a < b ? PairKey{a, b} : PairKey{b, a});

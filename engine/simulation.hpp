@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/config/simulation_config.hpp"
+#include "engine/contact/contact_block.hpp"
 #include "engine/contact/contact_table.hpp"
 #include "engine/contact/material.hpp"
 #include "engine/contact/model.hpp"
@@ -132,12 +133,6 @@ private:
     std::vector<Vec3> slot_torque_;  ///< per force slot, frictional models only [N m]
     std::vector<ContactTally> chunk_tally_;
     std::vector<std::int64_t> chunk_bad_entry_;
-    /// A contact created or broken during this step's force evaluation.
-    struct ContactEvent {
-        std::uint32_t entry;
-        ContactForces forces;  ///< its force and torques at this evaluation
-        bool created;
-    };
     std::vector<std::vector<ContactEvent>> chunk_events_;
 
     ContactTally accumulated_;

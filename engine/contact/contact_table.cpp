@@ -19,24 +19,24 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
         const PairKey key = candidates[k].key;
         DEM_ASSERT(k == 0 || candidates[k - 1].key < key, "candidates must be sorted, unique");
         while (old < keys_.size() && keys_[old] < key) {
-            DEM_CHECK(!states_[old].in_contact,
+            DEM_CHECK(states_.in_contact[old] == 0,
                       "neighbour rebuild dropped the live contact (" +
                           std::to_string(keys_[old].lo) + ", " + std::to_string(keys_[old].hi) +
                           "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
             ++old;
         }
         if (old < keys_.size() && keys_[old] == key) {
-            new_states_[k] = states_[old];
+            new_states_.copy_entry(k, states_, old);
             ++old;
         } else {
-            new_states_[k] = ContactState{};
+            new_states_.set(k, ContactState{});
         }
         new_keys_[k] = key;
         lo_index_[k] = candidates[k].lo_index;
         hi_index_[k] = candidates[k].hi_index;
     }
     for (; old < keys_.size(); ++old) {
-        DEM_CHECK(!states_[old].in_contact,
+        DEM_CHECK(states_.in_contact[old] == 0,
                   "neighbour rebuild dropped the live contact (" + std::to_string(keys_[old].lo) +
                       ", " + std::to_string(keys_[old].hi) +
                       "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
@@ -67,8 +67,8 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
 }
 
 std::size_t ContactTable::count_in_contact() const {
-    return static_cast<std::size_t>(std::count_if(
-        states_.begin(), states_.end(), [](const ContactState& s) { return s.in_contact; }));
+    return static_cast<std::size_t>(
+        std::count(states_.in_contact.begin(), states_.in_contact.end(), std::uint8_t{1}));
 }
 
 }  // namespace dem

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/contact/contact_arrays.hpp"
 #include "engine/contact/state.hpp"
 #include "engine/core/candidate.hpp"
 #include "engine/core/ids.hpp"
@@ -34,8 +35,12 @@ public:
     const std::vector<PairKey>& keys() const { return keys_; }
     const std::vector<std::uint32_t>& lo_index() const { return lo_index_; }
     const std::vector<std::uint32_t>& hi_index() const { return hi_index_; }
-    std::vector<ContactState>& states() { return states_; }
-    const std::vector<ContactState>& states() const { return states_; }
+    /// The contact histories, one array per field in entry order (ContactArrays).
+    ContactArrays& states() { return states_; }
+    const ContactArrays& states() const { return states_; }
+    /// Entry e's history as one struct (a copy), and its replacement.
+    ContactState state(std::size_t e) const { return states_.get(e); }
+    void set_state(std::size_t e, const ContactState& s) { states_.set(e, s); }
 
     /// Force slots in CSR form, two per entry: particle p owns the slots
     /// [slot_offsets()[p], slot_offsets()[p+1]), one for each of its entries in entry order.
@@ -56,11 +61,11 @@ public:
 private:
     std::vector<PairKey> keys_;
     std::vector<std::uint32_t> lo_index_, hi_index_;
-    std::vector<ContactState> states_;
+    ContactArrays states_;
     std::vector<std::uint32_t> offsets_, lo_slot_, hi_slot_, lo_offsets_;
     // Scratch for rebuild, kept to avoid reallocating.
     std::vector<PairKey> new_keys_;
-    std::vector<ContactState> new_states_;
+    ContactArrays new_states_;
     std::vector<std::uint32_t> new_fill_;
 };
 

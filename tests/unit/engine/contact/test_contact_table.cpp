@@ -12,22 +12,29 @@ Candidate pair(ParticleId lo, ParticleId hi) { return {PairKey{lo, hi}, lo, hi};
 TEST(ContactTable, KeepsStateOfPairsThatStayAndResetsNewOnes) {
     ContactTable t;
     t.rebuild({pair(0, 1), pair(1, 2)}, 4);
-    t.states()[1].in_contact = true;
-    t.states()[1].twist = 0.01;
+    ContactState live;
+    live.in_contact = true;
+    live.twist = 0.01;
+    live.pointer_lo = Vec3(0.0, 0.6, 0.8);
+    t.set_state(1, live);
     t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4);
     ASSERT_EQ(t.size(), 3u);
     EXPECT_EQ(t.keys()[1], (PairKey{1, 2}));
-    EXPECT_TRUE(t.states()[1].in_contact);
-    EXPECT_EQ(t.states()[1].twist, 0.01);
-    EXPECT_FALSE(t.states()[0].in_contact);
-    EXPECT_FALSE(t.states()[2].in_contact);
+    EXPECT_TRUE(t.state(1).in_contact);
+    EXPECT_EQ(t.state(1).twist, 0.01);
+    EXPECT_EQ(t.state(1).pointer_lo, Vec3(0.0, 0.6, 0.8)) << "every field moves with its pair";
+    EXPECT_FALSE(t.state(0).in_contact);
+    EXPECT_EQ(t.state(0).twist, 0.0) << "a new pair starts from the default state";
+    EXPECT_FALSE(t.state(2).in_contact);
     EXPECT_EQ(t.count_in_contact(), 1u);
 }
 
 TEST(ContactTable, DroppingALiveContactIsAnError) {
     ContactTable t;
     t.rebuild({pair(0, 1), pair(2, 3)}, 4);
-    t.states()[0].in_contact = true;
+    ContactState live;
+    live.in_contact = true;
+    t.set_state(0, live);
     EXPECT_NO_THROW(t.rebuild({pair(0, 1)}, 4)) << "a non-contact may be dropped";
     try {
         t.rebuild({pair(2, 3)}, 4);

@@ -1,0 +1,89 @@
+#pragma once
+/**
+ * ContactArrays: the contact histories of a ContactTable as one array per field (structure of
+ * arrays over entries, in entry order), so the contact phase reads and writes each field of a
+ * block of consecutive entries as one vector (engine/contact/contact_block.hpp). The fields are
+ * those of ContactState (engine/contact/state.hpp), which stays the one-contact view: get()
+ * and set() convert.
+ */
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "engine/contact/state.hpp"
+
+namespace dem {
+
+struct ContactArrays {
+    std::vector<double> pointer_lo_x, pointer_lo_y, pointer_lo_z;  ///< n_i [1]
+    std::vector<double> pointer_hi_x, pointer_hi_y, pointer_hi_z;  ///< n_j [1]
+    std::vector<double> normal_x, normal_y, normal_z;              ///< n_c, last evaluation [1]
+    std::vector<double> twist;                                     ///< φ [rad]
+    std::vector<double> contact_ratio_sqrt;                        ///< x = sqrt(a/a0) [1]
+    std::vector<std::uint8_t> in_contact;                          ///< 1 in contact, else 0
+
+    std::size_t size() const { return in_contact.size(); }
+
+    /// Resizes every field to n entries; new entries hold the default ContactState.
+    void resize(std::size_t n) {
+        for (std::vector<double>* f : doubles()) f->resize(n, 0.0);
+        in_contact.resize(n, 0);
+    }
+
+    ContactState get(std::size_t e) const {
+        ContactState s;
+        s.pointer_lo = Vec3(pointer_lo_x[e], pointer_lo_y[e], pointer_lo_z[e]);
+        s.pointer_hi = Vec3(pointer_hi_x[e], pointer_hi_y[e], pointer_hi_z[e]);
+        s.normal = Vec3(normal_x[e], normal_y[e], normal_z[e]);
+        s.twist = twist[e];
+        s.contact_ratio_sqrt = contact_ratio_sqrt[e];
+        s.in_contact = in_contact[e] != 0;
+        return s;
+    }
+
+    void set(std::size_t e, const ContactState& s) {
+        pointer_lo_x[e] = s.pointer_lo.x();
+        pointer_lo_y[e] = s.pointer_lo.y();
+        pointer_lo_z[e] = s.pointer_lo.z();
+        pointer_hi_x[e] = s.pointer_hi.x();
+        pointer_hi_y[e] = s.pointer_hi.y();
+        pointer_hi_z[e] = s.pointer_hi.z();
+        normal_x[e] = s.normal.x();
+        normal_y[e] = s.normal.y();
+        normal_z[e] = s.normal.z();
+        twist[e] = s.twist;
+        contact_ratio_sqrt[e] = s.contact_ratio_sqrt;
+        in_contact[e] = s.in_contact ? 1 : 0;
+    }
+
+    /// Entry `from` of `other` into entry `to` of this.
+    void copy_entry(std::size_t to, const ContactArrays& other, std::size_t from) {
+        const auto mine = doubles();
+        const auto theirs = other.doubles();
+        for (std::size_t f = 0; f < mine.size(); ++f) (*mine[f])[to] = (*theirs[f])[from];
+        in_contact[to] = other.in_contact[from];
+    }
+
+    void swap(ContactArrays& other) noexcept {
+        const auto mine = doubles();
+        const auto theirs = other.doubles();
+        for (std::size_t f = 0; f < mine.size(); ++f) mine[f]->swap(*theirs[f]);
+        in_contact.swap(other.in_contact);
+    }
+
+private:
+    std::array<std::vector<double>*, 11> doubles() {
+        return {&pointer_lo_x, &pointer_lo_y, &pointer_lo_z, &pointer_hi_x, &pointer_hi_y,
+                &pointer_hi_z, &normal_x,     &normal_y,     &normal_z,     &twist,
+                &contact_ratio_sqrt};
+    }
+    std::array<const std::vector<double>*, 11> doubles() const {
+        return {&pointer_lo_x, &pointer_lo_y, &pointer_lo_z, &pointer_hi_x, &pointer_hi_y,
+                &pointer_hi_z, &normal_x,     &normal_y,     &normal_z,     &twist,
+                &contact_ratio_sqrt};
+    }
+};
+
+}  // namespace dem

@@ -1,0 +1,481 @@
+#include "engine/contact/contact_block.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/integrate/velocity_verlet.hpp"
+
+namespace dem {
+namespace {
+
+/// Entries per block: two AVX-512 vectors of doubles, four AVX2 ones, eight SSE2 ones.
+constexpr int block_size = 16;
+
+/// All nine components finite, tested on their sum (as Simulation did per contact).
+bool finite(const ContactForces& f) {
+    return std::isfinite((f.force_lo + f.torque_lo + f.torque_hi).sum());
+}
+
+/// n (3 − |n|²)/2: back to unit length after a rotation (see Simulation).
+Vec3 unit_again(const Vec3& n) { return (0.5 * (3.0 - n.squaredNorm())) * n; }
+
+/// One entry through evaluate(): pointers turned first, then the slots, the event and the
+/// bad-entry check, exactly as the block kernel's slow lanes do.
+void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
+                  const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+    const bool frictionless = m.is_frictionless();
+    ContactState s = states.get(e);
+    const std::uint32_t i = in.lo[e];
+    const std::uint32_t j = in.hi[e];
+    if (in.rotate_pointers && s.in_contact) {
+        s.pointer_lo = unit_again(cayley_rotate(in.dt * in.angular_velocity[i], s.pointer_lo));
+        s.pointer_hi = unit_again(cayley_rotate(in.dt * in.angular_velocity[j], s.pointer_hi));
+    }
+    PairMotion motion{in.position[i] - in.position[j], in.velocity[i] - in.velocity[j],
+                      frictionless ? Vec3::Zero().eval()
+                                   : (in.angular_velocity[i] - in.angular_velocity[j]).eval()};
+    if (in.predict_velocity) motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
+    const bool was_in_contact = s.in_contact;
+    const ContactForces f = evaluate(m, motion, in.dt, s, *out.tally);
+    states.set(e, s);
+    if (*out.bad_entry < 0 && !finite(f)) *out.bad_entry = static_cast<std::int64_t>(e);
+    const bool broken = was_in_contact && !s.in_contact;
+    if (was_in_contact != s.in_contact) {
+        out.events->push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
+    }
+    const ContactForces acting = broken ? ContactForces{} : f;
+    out.slot_force[out.lo_slot[e]] = acting.force_lo;
+    out.slot_force[out.hi_slot[e]] = -acting.force_lo;
+    if (!frictionless) {
+        out.slot_torque[out.lo_slot[e]] = acting.torque_lo;
+        out.slot_torque[out.hi_slot[e]] = acting.torque_hi;
+    }
+}
+
+/**
+ * Entries [b, b + n), n ≤ block_size. Frictional: all three springs (rolling, sliding,
+ * twisting); Damped: the viscous drag. Every expression below is the one evaluate() and the
+ * components' member functions compute for the same contact, in the same order.
+ */
+template <bool Frictional, bool Damped>
+[[gnu::always_inline]] inline void evaluate_block(const ContactModel& m, ContactArrays& st, std::size_t b, int n,
+                    const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+    // Masks are doubles, 1 or 0: compares and selects of doubles vectorise on every x86-64
+    // (SSE2 has no 64-bit integer compare), so the portable build vectorises too.
+    using Mask = double;
+    const NormalJkr& jkr = m.normal;
+    const double dt = in.dt;
+    const double contact_distance = 2.0 * jkr.radius;  // 2 r1 [m]
+    const double contact_distance2 = contact_distance * contact_distance;
+    const double min_delta = -jkr.critical_compression;  // breaking below it [m]
+
+    // Gathered kinematics (lo minus hi), as PairMotion holds them.
+    alignas(64) double sx[block_size], sy[block_size], sz[block_size];  // [m]
+    alignas(64) double vx[block_size], vy[block_size], vz[block_size];  // [m s^-1]
+    alignas(64) double wx[block_size], wy[block_size], wz[block_size];  // [rad s^-1]
+    alignas(64) double wix[block_size], wiy[block_size], wiz[block_size];  // ω_lo
+    alignas(64) double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_hi
+    alignas(64) Mask was_in[block_size];
+    for (int l = 0; l < n; ++l) {
+        const std::size_t e = b + static_cast<std::size_t>(l);
+        const std::uint32_t i = in.lo[e];
+        const std::uint32_t j = in.hi[e];
+        const Vec3& xi = in.position[i];
+        const Vec3& xj = in.position[j];
+        const Vec3& vi = in.velocity[i];
+        const Vec3& vj = in.velocity[j];
+        sx[l] = xi.x() - xj.x();
+        sy[l] = xi.y() - xj.y();
+        sz[l] = xi.z() - xj.z();
+        vx[l] = vi.x() - vj.x();
+        vy[l] = vi.y() - vj.y();
+        vz[l] = vi.z() - vj.z();
+        if (in.predict_velocity) {
+            const Vec3& fi = in.force_old[i];
+            const Vec3& fj = in.force_old[j];
+            vx[l] += in.h_over_m * (fi.x() - fj.x());
+            vy[l] += in.h_over_m * (fi.y() - fj.y());
+            vz[l] += in.h_over_m * (fi.z() - fj.z());
+        }
+        if constexpr (Frictional) {
+            const Vec3& oi = in.angular_velocity[i];
+            const Vec3& oj = in.angular_velocity[j];
+            wix[l] = oi.x();
+            wiy[l] = oi.y();
+            wiz[l] = oi.z();
+            wjx[l] = oj.x();
+            wjy[l] = oj.y();
+            wjz[l] = oj.z();
+            wx[l] = oi.x() - oj.x();
+            wy[l] = oi.y() - oj.y();
+            wz[l] = oi.z() - oj.z();
+        }
+        was_in[l] = st.in_contact[e] != 0 ? 1.0 : 0.0;
+    }
+
+    // Pointers, turned by Δt ω when the contact is live (cayley_rotate, then unit_again).
+    alignas(64) double nix[block_size], niy[block_size], niz[block_size];
+    alignas(64) double njx[block_size], njy[block_size], njz[block_size];
+    if constexpr (Frictional) {
+        const double* plx = st.pointer_lo_x.data() + b;
+        const double* ply = st.pointer_lo_y.data() + b;
+        const double* plz = st.pointer_lo_z.data() + b;
+        const double* phx = st.pointer_hi_x.data() + b;
+        const double* phy = st.pointer_hi_y.data() + b;
+        const double* phz = st.pointer_hi_z.data() + b;
+        const bool rotate = in.rotate_pointers;
+#pragma omp simd
+        for (int l = 0; l < n; ++l) {
+            // One pointer: n + 2/(1 + |h|²) (h × n + h × (h × n)), h = ½ Δt ω; then unit_again.
+            auto turn = [dt](double ox, double oy, double oz, double& px, double& py, double& pz) {
+                const double hx = 0.5 * (dt * ox);
+                const double hy = 0.5 * (dt * oy);
+                const double hz = 0.5 * (dt * oz);
+                const double hnx = hy * pz - hz * py;
+                const double hny = hz * px - hx * pz;
+                const double hnz = hx * py - hy * px;
+                const double hhnx = hy * hnz - hz * hny;
+                const double hhny = hz * hnx - hx * hnz;
+                const double hhnz = hx * hny - hy * hnx;
+                const double c = 2.0 / (1.0 + ((hx * hx + hy * hy) + hz * hz));
+                const double rx = px + c * (hnx + hhnx);
+                const double ry = py + c * (hny + hhny);
+                const double rz = pz + c * (hnz + hhnz);
+                const double k = 0.5 * (3.0 - ((rx * rx + ry * ry) + rz * rz));
+                px = k * rx;
+                py = k * ry;
+                pz = k * rz;
+            };
+            double ax = plx[l], ay = ply[l], az = plz[l];
+            double bx = phx[l], by = phy[l], bz = phz[l];
+            turn(wix[l], wiy[l], wiz[l], ax, ay, az);
+            turn(wjx[l], wjy[l], wjz[l], bx, by, bz);
+            const bool turned = rotate & (was_in[l] != 0);
+            nix[l] = turned ? ax : plx[l];
+            niy[l] = turned ? ay : ply[l];
+            niz[l] = turned ? az : plz[l];
+            njx[l] = turned ? bx : phx[l];
+            njy[l] = turned ? by : phy[l];
+            njz[l] = turned ? bz : phz[l];
+        }
+    }
+
+    // Normal: distance, events, Newton's start. A lane is live if it is (or becomes) a
+    // contact; slow if evaluate() must do it (an event or Newton's fallback).
+    alignas(64) double ncx[block_size], ncy[block_size], ncz[block_size];  // n_c [1]
+    alignas(64) double dist[block_size], q[block_size], root[block_size];
+    alignas(64) Mask live[block_size], slow[block_size], active[block_size];
+    const double* ratio = st.contact_ratio_sqrt.data() + b;
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+        const double d2 = (sx[l] * sx[l] + sy[l] * sy[l]) + sz[l] * sz[l];
+        const bool in_contact = was_in[l] != 0;
+        const bool is_live = in_contact | !(d2 > contact_distance2);
+        const double d = std::sqrt(d2);
+        const double inv_d = 1.0 / d;
+        ncx[l] = inv_d * sx[l];
+        ncy[l] = inv_d * sy[l];
+        ncz[l] = inv_d * sz[l];
+        const double delta = contact_distance - d;
+        q[l] = delta / jkr.compression0;
+        dist[l] = d;
+        root[l] = ratio[l];
+        const bool event = !in_contact | (delta < min_delta);
+        const bool is_slow = is_live & (event | !(q[l] >= NormalJkr::newton_q_min));
+        live[l] = is_live ? 1.0 : 0.0;
+        slow[l] = is_slow ? 1.0 : 0.0;
+        active[l] = is_live & !is_slow ? 1.0 : 0.0;
+    }
+    // NormalJkr::newton, lane by lane: a lane stops when its step is below the tolerance,
+    // and fails (slow) at a non-positive slope or after newton_max_steps steps.
+    for (int k = 0; k < NormalJkr::newton_max_steps; ++k) {
+        Mask any = 0.0;
+#pragma omp simd reduction(max : any)
+        for (int l = 0; l < n; ++l) {
+            const double x = root[l];
+            const double slope = 12.0 * x * x * x - 2.0;
+            const double step = NormalJkr::newton_step(q[l], x, slope);
+            const bool go = active[l] != 0;
+            const bool fails = go & !(slope > 0.0);
+            const bool moves = go & !fails;
+            root[l] = moves ? x - step : x;
+            const bool still = moves & !(std::abs(step) < NormalJkr::newton_tolerance);
+            slow[l] = fails ? 1.0 : slow[l];
+            active[l] = still ? 1.0 : 0.0;
+            any = std::max(any, still ? 1.0 : 0.0);
+        }
+        if (any == 0.0) break;
+    }
+
+    alignas(64) double fx[block_size], fy[block_size], fz[block_size];  // on lo [N]
+    alignas(64) double viscous[block_size];                              // E_dis,v [J]
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+        slow[l] = active[l] != 0 ? 1.0 : slow[l];  // not converged in newton_max_steps
+        const bool fast = (live[l] != 0) & (slow[l] == 0);
+        const double x = root[l];
+        double f_normal = jkr.force(x);
+        double dis = 0.0;
+        if constexpr (Damped) {
+            const double a = jkr.contact_radius0 * x * x;
+            const double v_rel = -((vx[l] * ncx[l] + vy[l] * ncy[l]) + vz[l] * ncz[l]);
+            const double f_drag = m.damping->force(a, v_rel);
+            f_normal += f_drag;
+            dis = f_drag * v_rel * dt;
+        }
+        viscous[l] = fast ? dis : 0.0;
+        fx[l] = fast ? f_normal * ncx[l] : 0.0;
+        fy[l] = fast ? f_normal * ncy[l] : 0.0;
+        fz[l] = fast ? f_normal * ncz[l] : 0.0;
+    }
+
+    alignas(64) double tlx[block_size], tly[block_size], tlz[block_size];  // on lo [N m]
+    alignas(64) double thx[block_size], thy[block_size], thz[block_size];  // on hi [N m]
+    alignas(64) double phi[block_size];                                    // φ [rad]
+    if constexpr (Frictional) {
+        const SlidingSpring& sliding = *m.sliding;
+        const RollingSpring& rolling = *m.rolling;
+        const TwistingSpring& twisting = *m.twisting;
+        const double zeta_crit2 = sliding.critical_displacement * sliding.critical_displacement;
+        const double xi_crit2 = rolling.critical_displacement * rolling.critical_displacement;
+        const double k_s_r = sliding.stiffness * sliding.radius;
+        const double k_r_rr = rolling.stiffness * rolling.reduced_radius * rolling.reduced_radius;
+        const double* nmx = st.normal_x.data() + b;
+        const double* nmy = st.normal_y.data() + b;
+        const double* nmz = st.normal_z.data() + b;
+        const double* tw = st.twist.data() + b;
+#pragma omp simd
+        for (int l = 0; l < n; ++l) {
+            // Sliding: Δn = n_i − n_j, ζ = r1 (Δn − (Δn·n_c) n_c).
+            const double dnx = nix[l] - njx[l];
+            const double dny = niy[l] - njy[l];
+            const double dnz = niz[l] - njz[l];
+            const double dn_n = (dnx * ncx[l] + dny * ncy[l]) + dnz * ncz[l];
+            const double zx = sliding.radius * (dnx - dn_n * ncx[l]);
+            const double zy = sliding.radius * (dny - dn_n * ncy[l]);
+            const double zz = sliding.radius * (dnz - dn_n * ncz[l]);
+            const bool slides = !((zx * zx + zy * zy) + zz * zz <= zeta_crit2);
+            // Rolling: ξ = R (n_i + n_j).
+            const double xx = rolling.reduced_radius * (nix[l] + njx[l]);
+            const double xy = rolling.reduced_radius * (niy[l] + njy[l]);
+            const double xz = rolling.reduced_radius * (niz[l] + njz[l]);
+            const bool rolls = !((xx * xx + xy * xy) + xz * xz <= xi_crit2);
+            // Twist: φ += Δt (ω_i − ω_j)·n_mid, n_mid = normalise(n_c,old + n_c).
+            const double ux = nmx[l] + ncx[l];
+            const double uy = nmy[l] + ncy[l];
+            const double uz = nmz[l] + ncz[l];
+            const double inv_u = 1.0 / std::sqrt((ux * ux + uy * uy) + uz * uz);
+            const double mx = inv_u * ux;
+            const double my = inv_u * uy;
+            const double mz = inv_u * uz;
+            const double p = tw[l] + dt * ((wx[l] * mx + wy[l] * my) + wz[l] * mz);
+            const bool twists = !(std::abs(p) - twisting.critical_angle <= 0.0);
+            const bool clamps = slides | rolls | twists;
+            const bool fast = (live[l] != 0) & (slow[l] == 0);
+            slow[l] = (live[l] != 0) & clamps ? 1.0 : slow[l];
+            const bool keep = fast & !clamps;
+            // Sliding force and torques (SlidingSpring::add).
+            const double c = k_s_r * dn_n / dist[l];
+            const double sfx = c * zx, sfy = c * zy, sfz = c * zz;
+            double ax = 0.0, ay = 0.0, az = 0.0;  // torque on lo
+            double bx = 0.0, by = 0.0, bz = 0.0;  // torque on hi
+            ax -= k_s_r * (niy[l] * zz - niz[l] * zy);
+            ay -= k_s_r * (niz[l] * zx - nix[l] * zz);
+            az -= k_s_r * (nix[l] * zy - niy[l] * zx);
+            bx += k_s_r * (njy[l] * zz - njz[l] * zy);
+            by += k_s_r * (njz[l] * zx - njx[l] * zz);
+            bz += k_s_r * (njx[l] * zy - njy[l] * zx);
+            // Rolling torques (RollingSpring::add).
+            const double rx = k_r_rr * (niy[l] * njz[l] - niz[l] * njy[l]);
+            const double ry = k_r_rr * (niz[l] * njx[l] - nix[l] * njz[l]);
+            const double rz = k_r_rr * (nix[l] * njy[l] - niy[l] * njx[l]);
+            ax -= rx;
+            ay -= ry;
+            az -= rz;
+            bx += rx;
+            by += ry;
+            bz += rz;
+            // Twisting torques (TwistingSpring::add).
+            const double kp = twisting.stiffness * p;
+            const double tx = kp * ncx[l], ty = kp * ncy[l], tz = kp * ncz[l];
+            ax -= tx;
+            ay -= ty;
+            az -= tz;
+            bx += tx;
+            by += ty;
+            bz += tz;
+            fx[l] = keep ? fx[l] + sfx : fx[l];
+            fy[l] = keep ? fy[l] + sfy : fy[l];
+            fz[l] = keep ? fz[l] + sfz : fz[l];
+            tlx[l] = keep ? ax : 0.0;
+            tly[l] = keep ? ay : 0.0;
+            tlz[l] = keep ? az : 0.0;
+            thx[l] = keep ? bx : 0.0;
+            thy[l] = keep ? by : 0.0;
+            thz[l] = keep ? bz : 0.0;
+            phi[l] = p;
+            viscous[l] = keep ? viscous[l] : 0.0;
+        }
+    }
+
+    // History of the fast lanes.
+    double* ratio_out = st.contact_ratio_sqrt.data() + b;
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+        ratio_out[l] = (live[l] != 0) & (slow[l] == 0) ? root[l] : ratio_out[l];
+    }
+    if constexpr (Frictional) {
+        double* plx = st.pointer_lo_x.data() + b;
+        double* ply = st.pointer_lo_y.data() + b;
+        double* plz = st.pointer_lo_z.data() + b;
+        double* phx = st.pointer_hi_x.data() + b;
+        double* phy = st.pointer_hi_y.data() + b;
+        double* phz = st.pointer_hi_z.data() + b;
+        double* nmx = st.normal_x.data() + b;
+        double* nmy = st.normal_y.data() + b;
+        double* nmz = st.normal_z.data() + b;
+        double* tw = st.twist.data() + b;
+#pragma omp simd
+        for (int l = 0; l < n; ++l) {
+            const bool fast = (live[l] != 0) & (slow[l] == 0);
+            plx[l] = fast ? nix[l] : plx[l];
+            ply[l] = fast ? niy[l] : ply[l];
+            plz[l] = fast ? niz[l] : plz[l];
+            phx[l] = fast ? njx[l] : phx[l];
+            phy[l] = fast ? njy[l] : phy[l];
+            phz[l] = fast ? njz[l] : phz[l];
+            nmx[l] = fast ? ncx[l] : nmx[l];
+            nmy[l] = fast ? ncy[l] : nmy[l];
+            nmz[l] = fast ? ncz[l] : nmz[l];
+            tw[l] = fast ? phi[l] : tw[l];
+        }
+    }
+
+    // Finite forces and torques of the fast lanes: x − x is 0 for a finite x and NaN for an
+    // infinity or a NaN, so one subtraction tests all nine components' sum.
+    alignas(64) Mask finite_lane[block_size];
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+        double t = (fx[l] + fy[l]) + fz[l];
+        if constexpr (Frictional) {
+            t += ((tlx[l] + tly[l]) + tlz[l]) + ((thx[l] + thy[l]) + thz[l]);
+        }
+        finite_lane[l] = t - t == 0.0 ? 1.0 : 0.0;
+    }
+
+    // Slow lanes through evaluate(), in entry order; then the ledger, the slots and the checks
+    // in entry order.
+    ContactTally& tally = *out.tally;
+    for (int l = 0; l < n; ++l) {
+        const std::size_t e = b + static_cast<std::size_t>(l);
+        ContactForces f;
+        if (slow[l] != 0) {
+            ContactState s = st.get(e);
+            if constexpr (Frictional) {
+                s.pointer_lo = Vec3(nix[l], niy[l], niz[l]);
+                s.pointer_hi = Vec3(njx[l], njy[l], njz[l]);
+            }
+            PairMotion motion{Vec3(sx[l], sy[l], sz[l]), Vec3(vx[l], vy[l], vz[l]), Vec3::Zero()};
+            if constexpr (Frictional) motion.angular_velocity = Vec3(wx[l], wy[l], wz[l]);
+            f = evaluate(m, motion, dt, s, tally);
+            st.set(e, s);
+            const bool now_in = s.in_contact;
+            if ((was_in[l] != 0) != now_in) {
+                out.events->push_back({static_cast<std::uint32_t>(e), f, now_in});
+            }
+            if (*out.bad_entry < 0 && !finite(f)) *out.bad_entry = static_cast<std::int64_t>(e);
+            if (was_in[l] != 0 && !now_in) f = ContactForces{};  // broken: acts via its event
+        } else {
+            f.force_lo = Vec3(fx[l], fy[l], fz[l]);
+            if constexpr (Frictional) {
+                f.torque_lo = Vec3(tlx[l], tly[l], tlz[l]);
+                f.torque_hi = Vec3(thx[l], thy[l], thz[l]);
+            }
+            if constexpr (Damped) {
+                if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
+            }
+            if (*out.bad_entry < 0 && finite_lane[l] == 0.0) {
+                *out.bad_entry = static_cast<std::int64_t>(e);
+            }
+        }
+        out.slot_force[out.lo_slot[e]] = f.force_lo;
+        out.slot_force[out.hi_slot[e]] = -f.force_lo;
+        if constexpr (Frictional) {
+            out.slot_torque[out.lo_slot[e]] = f.torque_lo;
+            out.slot_torque[out.hi_slot[e]] = f.torque_hi;
+        }
+    }
+}
+
+// The block loops are compiled three times, for AVX-512, AVX2 and the build's own target
+// (x86-64 baseline in the default build), and the loader picks the widest the CPU has: the
+// default build stays portable and still uses the vector units. The clones round every
+// operation alike (no FMA contraction, see cmake/dustdem_warnings.cmake), so their results
+// are bitwise equal.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define DUSTDEM_CONTACT_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#else
+#define DUSTDEM_CONTACT_CLONES
+#endif
+
+template <bool Frictional, bool Damped>
+DUSTDEM_CONTACT_CLONES void evaluate_blocks(const ContactModel& m, ContactArrays& states, std::size_t begin,
+                     std::size_t end, const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+    for (std::size_t b = begin; b < end; b += block_size) {
+        const int n = static_cast<int>(std::min<std::size_t>(block_size, end - b));
+        evaluate_block<Frictional, Damped>(m, states, b, n, in, out);
+    }
+}
+
+}  // namespace
+
+InstructionSet instruction_set() {
+    InstructionSet isa;
+#if defined(__AVX512F__)
+    isa.built_for = "x86-64 with AVX-512 (native build)";
+#elif defined(__AVX2__)
+    isa.built_for = "x86-64 with AVX2 (native build)";
+#elif defined(__x86_64__)
+    isa.built_for = "x86-64 baseline (portable build)";
+#else
+    isa.built_for = "not x86-64";
+#endif
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) {
+        isa.contact_kernel = "x86-64-v4 (AVX-512)";
+    } else if (__builtin_cpu_supports("x86-64-v3")) {
+        isa.contact_kernel = "x86-64-v3 (AVX2)";
+    } else {
+        isa.contact_kernel = "as built";
+    }
+#else
+    isa.contact_kernel = "as built";
+#endif
+    return isa;
+}
+
+void evaluate_contacts_one_by_one(const ContactModel& model, ContactArrays& states,
+                                  std::size_t begin, std::size_t end, const ContactPhaseInput& in,
+                                  const ContactPhaseOutput& out) {
+    for (std::size_t e = begin; e < end; ++e) evaluate_one(model, states, e, in, out);
+}
+
+void evaluate_contacts(const ContactModel& model, ContactArrays& states, std::size_t begin,
+                       std::size_t end, const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+    const bool all_springs = model.sliding && model.rolling && model.twisting;
+    const bool damped = model.damping.has_value();
+    if (in.dt == 0.0 || !(model.is_frictionless() || all_springs)) {
+        // The initial evaluation (no twist update, no drag booking) and models with only some
+        // springs have no block kernel: evaluate() is their one definition.
+        evaluate_contacts_one_by_one(model, states, begin, end, in, out);
+    } else if (model.is_frictionless()) {
+        if (damped) evaluate_blocks<false, true>(model, states, begin, end, in, out);
+        else evaluate_blocks<false, false>(model, states, begin, end, in, out);
+    } else {
+        if (damped) evaluate_blocks<true, true>(model, states, begin, end, in, out);
+        else evaluate_blocks<true, false>(model, states, begin, end, in, out);
+    }
+}
+
+}  // namespace dem
