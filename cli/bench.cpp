@@ -15,6 +15,7 @@
 #include "cli/args.hpp"
 #include "io/result_json.hpp"
 #include "engine/collision.hpp"
+#include "engine/contact/contact_block.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/setup/bpca.hpp"
 #include "engine/setup/collision_setup.hpp"
@@ -42,13 +43,19 @@ const CommandSpec& bench_spec() {
         "stepped until the first target-projectile contact (checked every 50 steps); then K\n"
         "steps of the step loop alone are timed with a steady clock (set-up, the approach and\n"
         "the contact counting are not timed). Prints JSON {model, n_tot, steps, threads,\n"
-        "contacts_mean, particle_steps_per_s, ns_per_contact_step, wall_s}: contacts_mean is\n"
-        "the mean number of live contacts after each timed step, particle_steps_per_s =\n"
+        "contacts_mean, candidates_mean, particle_steps_per_s, ns_per_contact_step, wall_s,\n"
+        "phase_s, instruction_set}: contacts_mean is the mean number of live contacts after\n"
+        "each timed step, candidates_mean that of neighbour-list pairs (every one is\n"
+        "evaluated; those out of range add nothing), particle_steps_per_s =\n"
         "N K / wall_s, ns_per_contact_step = 1e9 wall_s / (contacts_mean K). phase_s splits\n"
         "the timed steps' wall time [s] by phase (engine/simulation.hpp, StepTimes):\n"
         "integrate (opening kick, drift), neighbor_search (rebuilds), contacts (every pair's\n"
         "JKR, drag and springs), gather (force sums, closing kick), events (contact\n"
-        "creation and breaking kicks, ledger sums).",
+        "creation and breaking kicks, ledger sums). instruction_set names what the engine\n"
+        "was compiled for (built_for: the portable x86-64 baseline, or the build machine with\n"
+        "-DDUSTDEM_NATIVE=ON) and which compilation of the vectorised contact loops this CPU\n"
+        "runs (contact_kernel: x86-64-v4 = AVX-512, x86-64-v3 = AVX2; all give bitwise the\n"
+        "same results).",
         {},
         {
             {"n-tot", "N", "total monomers, even, >= 2 (default 20000)"},
@@ -132,6 +139,7 @@ int bench_main(std::span<char*> args) {
     const StepTimes times_before = sim.step_times();
     Clock::duration stepping{};
     double contacts_sum = 0.0;
+    double candidates_sum = 0.0;
     Clock::time_point last_report = Clock::now();
     std::int64_t last_report_step = 0;
     for (std::int64_t k = 0; k < steps; ++k) {
@@ -139,6 +147,7 @@ int bench_main(std::span<char*> args) {
         sim.step();
         stepping += Clock::now() - before;
         contacts_sum += static_cast<double>(sim.live_contact_count());
+        candidates_sum += static_cast<double>(sim.contacts().size());
         if (k % 50 == 49) {
             const Clock::time_point now = Clock::now();
             const double since = std::chrono::duration<double>(now - last_report).count();
@@ -161,6 +170,7 @@ int bench_main(std::span<char*> args) {
     j["steps"] = steps;
     j["threads"] = sim.threads();
     j["contacts_mean"] = contacts_mean;
+    j["candidates_mean"] = candidates_sum / k_steps;
     j["particle_steps_per_s"] = static_cast<double>(n_tot) * k_steps / wall_s;
     j["ns_per_contact_step"] = contacts_mean > 0.0 ? 1e9 * wall_s / (contacts_mean * k_steps) : 0.0;
     j["wall_s"] = wall_s;
@@ -170,6 +180,8 @@ int bench_main(std::span<char*> args) {
                     {"contacts", times.contacts - times_before.contacts},
                     {"gather", times.gather - times_before.gather},
                     {"events", times.events - times_before.events}};
+    const InstructionSet isa = instruction_set();
+    j["instruction_set"] = {{"built_for", isa.built_for}, {"contact_kernel", isa.contact_kernel}};
     std::cout << json_text(j) << std::flush;
     return 0;
 }

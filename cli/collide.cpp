@@ -27,6 +27,7 @@
 #include "io/snapshot_writer.hpp"
 #include "io/thermo_csv.hpp"
 #include "engine/collision.hpp"
+#include "engine/contact/contact_block.hpp"
 #include "engine/contact/material.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/setup/bpca.hpp"
@@ -323,7 +324,10 @@ int collide_main(std::span<char*> args) {
     if (snapshots) snapshots->close();
     if (thermo) thermo->close();
 
-    const std::string text = json_text(result_json(job.inputs, result, wall_s));
+    nlohmann::ordered_json j = result_json(job.inputs, result, wall_s);
+    const InstructionSet isa = instruction_set();
+    j["instruction_set"] = {{"built_for", isa.built_for}, {"contact_kernel", isa.contact_kernel}};
+    const std::string text = json_text(j);
     if (job.out) write_file_atomically(*job.out, text);
     if (run.json_to_stdout) std::cout << text << std::flush;
     return 0;

@@ -17,14 +17,14 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-/// design.md §4, in order.
+/// design.md §4, in order, then the binary's instruction set (docs/file-format.md §4).
 const std::vector<std::string> result_keys = {
     "model",        "friction",      "t_vis_ps",      "v_col_m_s",    "b_off2",
     "n_tot",        "n_tar",         "n_pro",         "seed",         "f_gro",
     "n_lar",        "fragments",     "e_kin0_J",      "e_dis_c_J",    "e_dis_v_J",
     "e_dis_roll_J", "e_dis_slide_J", "e_dis_twist_J", "e_dis_tot_J",  "energy_error_rel",
     "n_con",        "n_cut",         "steps",         "t_end_s",      "end_reason",
-    "wall_s",       "threads"};
+    "wall_s",       "threads",       "instruction_set"};
 
 class Collide : public CliTest {};
 
@@ -64,6 +64,8 @@ TEST_F(Collide, PrintsEveryResultKeyInDesignOrder) {
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items()) keys.push_back(key);
     EXPECT_EQ(keys, result_keys);
+    EXPECT_FALSE(j["instruction_set"]["built_for"].get<std::string>().empty());
+    EXPECT_FALSE(j["instruction_set"]["contact_kernel"].get<std::string>().empty());
     EXPECT_EQ(j["model"], "frictional_tvis6");
     EXPECT_EQ(j["friction"], true);
     EXPECT_EQ(j["t_vis_ps"].get<double>(), 6.0);
