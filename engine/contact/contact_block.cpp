@@ -407,12 +407,15 @@ template <bool Frictional, bool Damped>
     }
 }
 
-// The block loops are compiled three times, for AVX-512, AVX2 and the build's own target
-// (x86-64 baseline in the default build), and the loader picks the widest the CPU has: the
-// default build stays portable and still uses the vector units. The clones round every
-// operation alike (no FMA contraction, see cmake/dustdem_warnings.cmake), so their results
-// are bitwise equal.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// In a build for the x86-64 baseline (the default, portable one) the block loops are
+// compiled three times, for AVX-512, AVX2 and the baseline, and the loader picks the widest
+// the CPU has: the binary runs anywhere and still uses the vector units. The clones round
+// every operation alike (no FMA contraction, see cmake/dustdem_warnings.cmake), so their
+// results are bitwise equal. A native build (-DDUSTDEM_NATIVE=ON) already targets its CPU and
+// has no clones: a clone for a narrower target could not inline the native-target helpers
+// (NormalJkr::force, ...) and would run 2x slower.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#define DUSTDEM_CONTACT_CLONES_ON 1
 #define DUSTDEM_CONTACT_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #else
 #define DUSTDEM_CONTACT_CLONES
@@ -440,7 +443,7 @@ InstructionSet instruction_set() {
 #else
     isa.built_for = "not x86-64";
 #endif
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(DUSTDEM_CONTACT_CLONES_ON)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("x86-64-v4")) {
         isa.contact_kernel = "x86-64-v4 (AVX-512)";
