@@ -456,6 +456,7 @@ TEST(ReduceFile, TakesTheSameLockThroughASymbolicLink) {
         EXPECT_THROW((void)reduce_file(path), BadInput);
     }
     std::filesystem::remove(link);
+    std::filesystem::remove(path);
 }
 
 TEST(ReduceFile, IsRefusedWhileARunHoldsTheLockAndChangesNothing) {
