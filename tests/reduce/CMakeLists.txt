@@ -38,3 +38,12 @@ add_test(NAME reduce_plot_campaign
             ${PROJECT_SOURCE_DIR}/analysis/plot_campaign.py ${CMAKE_CURRENT_BINARY_DIR}/plot)
 set_tests_properties(reduce_plot_campaign PROPERTIES LABELS regression TIMEOUT 120
     SKIP_RETURN_CODE 77 ENVIRONMENT "${DUSTDEM_MPI_ENV}")
+
+# analysis/plot_compare.py on two reduced fixtures, and its refusals (exit 2). Exit 77
+# (SKIPPED, with the reason printed) when /usr/bin/python3 lacks matplotlib or h5py.
+add_test(NAME reduce_plot_compare
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_compare_test.sh
+            $<TARGET_FILE:reduce_make_campaign> $<TARGET_FILE:dustdem>
+            ${PROJECT_SOURCE_DIR}/analysis/plot_compare.py ${CMAKE_CURRENT_BINARY_DIR}/plot_compare)
+set_tests_properties(reduce_plot_compare PROPERTIES LABELS regression TIMEOUT 120
+    SKIP_RETURN_CODE 77 ENVIRONMENT "${DUSTDEM_MPI_ENV}")
