@@ -58,8 +58,9 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
  * components' member functions compute for the same contact, in the same order.
  */
 template <bool Frictional, bool Damped>
-[[gnu::always_inline]] inline void evaluate_block(const ContactModel& m, ContactArrays& st, std::size_t b, int n,
-                    const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+[[gnu::always_inline]] inline void evaluate_block(const ContactModel& m, ContactArrays& st,
+                                                  std::size_t b, int n, const ContactPhaseInput& in,
+                                                  const ContactPhaseOutput& out) {
     // Masks are doubles, 1 or 0: compares and selects of doubles vectorise on every x86-64
     // (SSE2 has no 64-bit integer compare), so the portable build vectorises too.
     using Mask = double;
@@ -422,8 +423,10 @@ template <bool Frictional, bool Damped>
 #endif
 
 template <bool Frictional, bool Damped>
-DUSTDEM_CONTACT_CLONES void evaluate_blocks(const ContactModel& m, ContactArrays& states, std::size_t begin,
-                     std::size_t end, const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+DUSTDEM_CONTACT_CLONES void evaluate_blocks(const ContactModel& m, ContactArrays& states,
+                                            std::size_t begin, std::size_t end,
+                                            const ContactPhaseInput& in,
+                                            const ContactPhaseOutput& out) {
     for (std::size_t b = begin; b < end; b += block_size) {
         const int n = static_cast<int>(std::min<std::size_t>(block_size, end - b));
         evaluate_block<Frictional, Damped>(m, states, b, n, in, out);
@@ -465,7 +468,8 @@ void evaluate_contacts_one_by_one(const ContactModel& model, ContactArrays& stat
 }
 
 void evaluate_contacts(const ContactModel& model, ContactArrays& states, std::size_t begin,
-                       std::size_t end, const ContactPhaseInput& in, const ContactPhaseOutput& out) {
+                       std::size_t end, const ContactPhaseInput& in,
+                       const ContactPhaseOutput& out) {
     const bool all_springs = model.sliding && model.rolling && model.twisting;
     const bool damped = model.damping.has_value();
     if (in.dt == 0.0 || !(model.is_frictionless() || all_springs)) {
