@@ -10,7 +10,6 @@
 #include "engine/contact/contact_block.hpp"
 #include "engine/core/check.hpp"
 #include "engine/core/errors.hpp"
-#include "engine/integrate/velocity_verlet.hpp"
 
 namespace dem {
 namespace {

@@ -19,8 +19,36 @@ bool finite(const ContactForces& f) {
 /// n (3 − |n|²)/2: back to unit length after a rotation (see Simulation).
 Vec3 unit_again(const Vec3& n) { return (0.5 * (3.0 - n.squaredNorm())) * n; }
 
-/// One entry through evaluate(): pointers turned first, then the slots, the event and the
-/// bad-entry check, exactly as the block kernel's slow lanes do.
+/// Entry e through evaluate() with its pointers already turned: updates its history, appends
+/// its event and the first non-finite entry, and returns the forces its slots get. The slots
+/// hold F(t + Δt) for the next opening kick: a contact created now acts from then on (its
+/// event takes it out of this closing kick); one broken now acts in this closing kick only,
+/// through its event, so its slots get zero.
+ContactForces evaluate_and_book(const ContactModel& m, ContactArrays& states, std::size_t e,
+                                ContactState s, const PairMotion& motion, double dt,
+                                const ContactPhaseOutput& out) {
+    const bool was_in_contact = s.in_contact;
+    const ContactForces f = evaluate(m, motion, dt, s, *out.tally);
+    states.set(e, s);
+    if (was_in_contact != s.in_contact) {
+        out.events->push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
+    }
+    if (*out.bad_entry < 0 && !finite(f)) *out.bad_entry = static_cast<std::int64_t>(e);
+    return was_in_contact && !s.in_contact ? ContactForces{} : f;
+}
+
+/// Entry e's force into its two slots (−force on hi), its torques too unless frictionless.
+void write_slots(const ContactPhaseOutput& out, std::size_t e, const ContactForces& f,
+                 bool torques) {
+    out.slot_force[out.lo_slot[e]] = f.force_lo;
+    out.slot_force[out.hi_slot[e]] = -f.force_lo;
+    if (torques) {
+        out.slot_torque[out.lo_slot[e]] = f.torque_lo;
+        out.slot_torque[out.hi_slot[e]] = f.torque_hi;
+    }
+}
+
+/// One entry, the reference the block kernel reproduces.
 void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
                   const ContactPhaseInput& in, const ContactPhaseOutput& out) {
     const bool frictionless = m.is_frictionless();
@@ -28,28 +56,19 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
     const std::uint32_t i = in.lo[e];
     const std::uint32_t j = in.hi[e];
     if (in.rotate_pointers && s.in_contact) {
+        // Each pointer turns with its particle by the half-step ω over Δt (physics.md §5.2);
+        // ω is not kicked again until the gather.
         s.pointer_lo = unit_again(cayley_rotate(in.dt * in.angular_velocity[i], s.pointer_lo));
         s.pointer_hi = unit_again(cayley_rotate(in.dt * in.angular_velocity[j], s.pointer_hi));
     }
     PairMotion motion{in.position[i] - in.position[j], in.velocity[i] - in.velocity[j],
                       frictionless ? Vec3::Zero().eval()
                                    : (in.angular_velocity[i] - in.angular_velocity[j]).eval()};
-    if (in.predict_velocity) motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
-    const bool was_in_contact = s.in_contact;
-    const ContactForces f = evaluate(m, motion, in.dt, s, *out.tally);
-    states.set(e, s);
-    if (*out.bad_entry < 0 && !finite(f)) *out.bad_entry = static_cast<std::int64_t>(e);
-    const bool broken = was_in_contact && !s.in_contact;
-    if (was_in_contact != s.in_contact) {
-        out.events->push_back({static_cast<std::uint32_t>(e), f, s.in_contact});
+    if (in.predict_velocity) {
+        // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1 for the drag: second order (physics.md §4).
+        motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
     }
-    const ContactForces acting = broken ? ContactForces{} : f;
-    out.slot_force[out.lo_slot[e]] = acting.force_lo;
-    out.slot_force[out.hi_slot[e]] = -acting.force_lo;
-    if (!frictionless) {
-        out.slot_torque[out.lo_slot[e]] = acting.torque_lo;
-        out.slot_torque[out.hi_slot[e]] = acting.torque_hi;
-    }
+    write_slots(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
 }
 
 /**
@@ -315,7 +334,6 @@ template <bool Frictional, bool Damped>
             thy[l] = keep ? by : 0.0;
             thz[l] = keep ? bz : 0.0;
             phi[l] = p;
-            viscous[l] = keep ? viscous[l] : 0.0;
         }
     }
 
@@ -378,14 +396,7 @@ template <bool Frictional, bool Damped>
             }
             PairMotion motion{Vec3(sx[l], sy[l], sz[l]), Vec3(vx[l], vy[l], vz[l]), Vec3::Zero()};
             if constexpr (Frictional) motion.angular_velocity = Vec3(wx[l], wy[l], wz[l]);
-            f = evaluate(m, motion, dt, s, tally);
-            st.set(e, s);
-            const bool now_in = s.in_contact;
-            if ((was_in[l] != 0) != now_in) {
-                out.events->push_back({static_cast<std::uint32_t>(e), f, now_in});
-            }
-            if (*out.bad_entry < 0 && !finite(f)) *out.bad_entry = static_cast<std::int64_t>(e);
-            if (was_in[l] != 0 && !now_in) f = ContactForces{};  // broken: acts via its event
+            f = evaluate_and_book(m, st, e, s, motion, dt, out);
         } else {
             f.force_lo = Vec3(fx[l], fy[l], fz[l]);
             if constexpr (Frictional) {
@@ -399,12 +410,7 @@ template <bool Frictional, bool Damped>
                 *out.bad_entry = static_cast<std::int64_t>(e);
             }
         }
-        out.slot_force[out.lo_slot[e]] = f.force_lo;
-        out.slot_force[out.hi_slot[e]] = -f.force_lo;
-        if constexpr (Frictional) {
-            out.slot_torque[out.lo_slot[e]] = f.torque_lo;
-            out.slot_torque[out.hi_slot[e]] = f.torque_hi;
-        }
+        write_slots(out, e, f, Frictional);
     }
 }
 
