@@ -21,18 +21,8 @@ fail() {
     exit 1
 }
 
-if [ ! -x "$python" ]; then
-    echo "SKIPPED: $python does not exist; the figures need it (with numpy, matplotlib, h5py)"
-    exit 77
-fi
-if ! missing=$("$python" -c '
-import importlib.util, sys
-missing = [m for m in ("numpy", "matplotlib", "h5py") if importlib.util.find_spec(m) is None]
-print(" ".join(missing))
-sys.exit(1 if missing else 0)'); then
-    echo "SKIPPED: $python has no module(s) $missing (Debian: apt-get install python3-matplotlib python3-h5py)"
-    exit 77
-fi
+. "$(dirname "$0")/../support/require_plot_python.sh"
+require_plot_python
 
 rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
 "$make_campaign" "$work/campaign.h5" --partial || fail "reduce_make_campaign failed"

@@ -19,14 +19,8 @@ fail() {
     exit 1
 }
 
-if ! missing=$("$python" -c '
-import importlib.util, sys
-missing = [m for m in ("numpy", "matplotlib", "h5py") if importlib.util.find_spec(m) is None]
-print(" ".join(missing))
-sys.exit(1 if missing else 0)' 2>/dev/null); then
-    echo "SKIPPED: $python has no module(s) $missing (Debian: apt-get install python3-matplotlib python3-h5py)"
-    exit 77
-fi
+. "$(dirname "$0")/../support/require_plot_python.sh"
+require_plot_python
 
 rm -rf "$work" && mkdir -p "$work" || fail "cannot make $work"
 "$make_campaign" "$work/a.h5" || fail "reduce_make_campaign failed"
