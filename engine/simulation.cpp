@@ -22,6 +22,9 @@ namespace {
 /// (2048-entry chunks left one thread 15 % more work at N_tot = 20,000).
 constexpr std::size_t chunk_particles = 256;
 
+/// Particles per block of the kick–drift loops (a few kB of each array: in L1).
+constexpr std::size_t integrate_block = 512;
+
 bool finite(const Vec3& v) { return v.allFinite(); }
 
 void validate_state(const InitialState& s) {
@@ -317,18 +320,50 @@ void Simulation::step() {
     double max_move2 = 0.0;
     std::size_t first_bad = n;
 
+    // Plain loops over the 3N doubles of each Vec3 array, in blocks of particles, so the
+    // kick and drift vectorise; every component gets the operations Vec3 arithmetic gave it.
+    static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat doubles");
+    double* const x = particles_.position.data()->data();
+    double* const v = particles_.velocity.data()->data();
+    double* const w = particles_.angular_velocity.data()->data();
+    const double* const f = particles_.force.data()->data();
+    const double* const m = particles_.torque.data()->data();
+    const double* const x0 = position_at_rebuild_.data()->data();
+    const std::size_t n_blocks = (n + integrate_block - 1) / integrate_block;
 #pragma omp parallel for schedule(static) num_threads(threads_) \
     reduction(max : max_move2) reduction(min : first_bad)
-    for (std::size_t p = 0; p < n; ++p) {
-        Vec3& vel = particles_.velocity[p];
-        vel += h_over_m * particles_.force[p];
-        particles_.position[p] += dt * vel;
-        if (!frictionless) {
-            Vec3& omega = particles_.angular_velocity[p];
-            omega += h_over_i * particles_.torque[p];
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+        const std::size_t p0 = b * integrate_block;
+        const std::size_t p1 = std::min(n, p0 + integrate_block);
+#pragma omp simd
+        for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
+            v[k] += h_over_m * f[k];
+            x[k] += dt * v[k];
         }
-        if (!finite(particles_.position[p])) first_bad = std::min(first_bad, p);
-        max_move2 = std::max(max_move2, (particles_.position[p] - position_at_rebuild_[p]).squaredNorm());
+        if (!frictionless) {
+#pragma omp simd
+            for (std::size_t k = 3 * p0; k < 3 * p1; ++k) w[k] += h_over_i * m[k];
+        }
+        double block_move2 = 0.0;
+        double block_finite = 0.0;  // x − x: 0 for finite x, NaN otherwise
+#pragma omp simd reduction(max : block_move2) reduction(+ : block_finite)
+        for (std::size_t p = p0; p < p1; ++p) {
+            const double dx = x[3 * p] - x0[3 * p];
+            const double dy = x[3 * p + 1] - x0[3 * p + 1];
+            const double dz = x[3 * p + 2] - x0[3 * p + 2];
+            block_move2 = std::max(block_move2, (dx * dx + dy * dy) + dz * dz);
+            const double sum = (x[3 * p] + x[3 * p + 1]) + x[3 * p + 2];
+            block_finite += sum - sum;
+        }
+        max_move2 = std::max(max_move2, block_move2);
+        if (!(block_finite == 0.0)) {
+            for (std::size_t p = p0; p < p1; ++p) {
+                if (!finite(particles_.position[p])) {
+                    first_bad = std::min(first_bad, p);
+                    break;
+                }
+            }
+        }
     }
     if (first_bad < n) {
         std::ostringstream os;

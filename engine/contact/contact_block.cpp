@@ -38,7 +38,7 @@ ContactForces evaluate_and_book(const ContactModel& m, ContactArrays& states, st
 }
 
 /// Entry e's force into its two slots (−force on hi), its torques too unless frictionless.
-void write_slots(const ContactPhaseOutput& out, std::size_t e, const ContactForces& f,
+[[gnu::always_inline]] inline void write_slots(const ContactPhaseOutput& out, std::size_t e, const ContactForces& f,
                  bool torques) {
     out.slot_force[out.lo_slot[e]] = f.force_lo;
     out.slot_force[out.hi_slot[e]] = -f.force_lo;
@@ -414,6 +414,27 @@ template <bool Frictional, bool Damped>
     }
 }
 
+/// Asks the caches for what the block at entry b will read and write at its hi particles,
+/// which lie anywhere in memory (the lo particles and the entry fields are sequential, and
+/// the hardware prefetcher already streams them): their kinematics and their force slots.
+/// Issued a block ahead, the loads overlap the arithmetic of the block in between; at
+/// N_tot = 1e5, where the particle arrays no longer fit in cache, they were the largest cost.
+template <bool Frictional, bool Damped>
+[[gnu::always_inline]] inline void prefetch_hi_side(std::size_t b, std::size_t end,
+                                                    const ContactPhaseInput& in,
+                                                    const ContactPhaseOutput& out) {
+    const std::size_t stop = std::min(end, b + block_size);
+    for (std::size_t e = b; e < stop; ++e) {
+        const std::uint32_t j = in.hi[e];
+        __builtin_prefetch(in.position[j].data());
+        __builtin_prefetch(in.velocity[j].data());
+        if constexpr (Frictional) __builtin_prefetch(in.angular_velocity[j].data());
+        if constexpr (Damped) __builtin_prefetch(in.force_old[j].data());
+        __builtin_prefetch(out.slot_force[out.hi_slot[e]].data(), 1);
+        if constexpr (Frictional) __builtin_prefetch(out.slot_torque[out.hi_slot[e]].data(), 1);
+    }
+}
+
 // In a build for the x86-64 baseline (the default, portable one) the block loops are
 // compiled three times, for AVX-512, AVX2 and the baseline, and the loader picks the widest
 // the CPU has: the binary runs anywhere and still uses the vector units. The clones round
@@ -435,6 +456,7 @@ DUSTDEM_CONTACT_CLONES void evaluate_blocks(const ContactModel& m, ContactArrays
                                             const ContactPhaseOutput& out) {
     for (std::size_t b = begin; b < end; b += block_size) {
         const int n = static_cast<int>(std::min<std::size_t>(block_size, end - b));
+        prefetch_hi_side<Frictional, Damped>(b + block_size, end, in, out);
         evaluate_block<Frictional, Damped>(m, states, b, n, in, out);
     }
 }
