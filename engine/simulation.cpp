@@ -25,6 +25,29 @@ constexpr std::size_t chunk_particles = 256;
 /// Particles per block of the kick–drift loops (a few kB of each array: in L1).
 constexpr std::size_t integrate_block = 512;
 
+/// out[p] = Σ slot[k] over p's slots k (offsets: CSR), for p in [p0, p1), in slot order
+/// from +0 (as Vec3::Zero() + ...). Arrays of 3-vectors as flat doubles.
+void sum_slots(const std::uint32_t* offsets, const double* slot, double* out, std::size_t p0,
+               std::size_t p1) {
+    for (std::size_t p = p0; p < p1; ++p) {
+        double x = 0.0, y = 0.0, z = 0.0;
+        for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
+            x += slot[3 * k];
+            y += slot[3 * k + 1];
+            z += slot[3 * k + 2];
+        }
+        out[3 * p] = x;
+        out[3 * p + 1] = y;
+        out[3 * p + 2] = z;
+    }
+}
+
+/// The half kick u += c a of particles [p0, p1), 3-vectors as flat doubles.
+void kick_block(double* u, const double* a, double c, std::size_t p0, std::size_t p1) {
+#pragma omp simd
+    for (std::size_t k = 3 * p0; k < 3 * p1; ++k) u[k] += c * a[k];
+}
+
 bool finite(const Vec3& v) { return v.allFinite(); }
 
 void validate_state(const InitialState& s) {
@@ -224,27 +247,26 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         // After the loop's barrier: every thread has finished its contacts.
 #pragma omp master
         t_contacts_done = omp_get_wtime();
-        // Gather each particle's slots, in the fixed entry order the table laid them out in.
-        const auto& offsets = table_.slot_offsets();
-        const std::size_t n = particles_.size();
+        // Gather each particle's slots, in the fixed entry order the table laid them out in,
+        // then kick, block by block of particles, on the flat doubles of the arrays.
+        const std::uint32_t* const offsets = table_.slot_offsets().data();
+        const double* const sf = slot_force_.data()->data();
+        const double* const st = frictionless ? nullptr : slot_torque_.data()->data();
+        double* const f = particles_.force.data()->data();
+        double* const m = particles_.torque.data()->data();
+        double* const v = particles_.velocity.data()->data();
+        double* const w = particles_.angular_velocity.data()->data();
+        const std::size_t n_blocks = (n_particles + integrate_block - 1) / integrate_block;
 #pragma omp for schedule(static)
-        for (std::size_t p = 0; p < n; ++p) {
-            Vec3 force = Vec3::Zero();
-            if (frictionless) {
-                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) force += slot_force_[k];
-            } else {
-                // One loop for both sums: a slot count the branch predictor cannot learn
-                // costs one mispredicted exit per particle, not two.
-                Vec3 torque = Vec3::Zero();
-                for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
-                    force += slot_force_[k];
-                    torque += slot_torque_[k];
-                }
-                particles_.torque[p] = torque;
-                if (kick) particles_.angular_velocity[p] += h_over_i * torque;
+        for (std::size_t b = 0; b < n_blocks; ++b) {
+            const std::size_t p0 = b * integrate_block;
+            const std::size_t p1 = std::min(n_particles, p0 + integrate_block);
+            sum_slots(offsets, sf, f, p0, p1);
+            if (kick) kick_block(v, f, h_over_m, p0, p1);
+            if (!frictionless) {
+                sum_slots(offsets, st, m, p0, p1);
+                if (kick) kick_block(w, m, h_over_i, p0, p1);
             }
-            particles_.force[p] = force;
-            if (kick) particles_.velocity[p] += h_over_m * force;
         }
     }
 
@@ -340,10 +362,7 @@ void Simulation::step() {
             v[k] += h_over_m * f[k];
             x[k] += dt * v[k];
         }
-        if (!frictionless) {
-#pragma omp simd
-            for (std::size_t k = 3 * p0; k < 3 * p1; ++k) w[k] += h_over_i * m[k];
-        }
+        if (!frictionless) kick_block(w, m, h_over_i, p0, p1);
         double block_move2 = 0.0;
         double block_finite = 0.0;  // x − x: 0 for finite x, NaN otherwise
 #pragma omp simd reduction(max : block_move2) reduction(+ : block_finite)
