@@ -25,20 +25,57 @@ constexpr std::size_t chunk_particles = 256;
 /// Particles per block of the kick–drift loops (a few kB of each array: in L1).
 constexpr std::size_t integrate_block = 512;
 
-/// out[p] = Σ slot[k] over p's slots k (offsets: CSR), for p in [p0, p1), in slot order
-/// from +0 (as Vec3::Zero() + ...). Arrays of 3-vectors as flat doubles.
-void sum_slots(const std::uint32_t* offsets, const double* slot, double* out, std::size_t p0,
-               std::size_t p1) {
+/// Where sum_entries reads: the table's lists of each particle's entries and the contact
+/// phase's per-entry outputs, 3-vectors as flat doubles.
+struct GatherInput {
+    const std::uint32_t* hi_offsets;  ///< ContactTable::hi_offsets
+    const std::uint32_t* hi_entries;  ///< ContactTable::hi_entries
+    const std::uint32_t* lo_offsets;  ///< ContactTable::lo_offsets
+    const double* force;              ///< per entry, on lo [N]
+    const double* torque_lo;          ///< per entry [N m]
+    const double* torque_hi;          ///< per entry [N m]
+};
+
+/// The force (and with Torques the torque) on each particle p in [p0, p1): the sum over its
+/// entries in entry order, from +0 — its hi entries (−force, torque_hi), then its lo ones
+/// (force, torque_lo). One loop for both sums: a count the branch predictor cannot learn
+/// costs one mispredicted exit per particle, not two.
+template <bool Torques>
+void sum_entries(const GatherInput& g, double* force, double* torque, std::size_t p0,
+                 std::size_t p1) {
     for (std::size_t p = p0; p < p1; ++p) {
-        double x = 0.0, y = 0.0, z = 0.0;
-        for (std::uint32_t k = offsets[p]; k < offsets[p + 1]; ++k) {
-            x += slot[3 * k];
-            y += slot[3 * k + 1];
-            z += slot[3 * k + 2];
+        double fx = 0.0, fy = 0.0, fz = 0.0;
+        double tx = 0.0, ty = 0.0, tz = 0.0;
+        for (std::uint32_t k = g.hi_offsets[p]; k < g.hi_offsets[p + 1]; ++k) {
+            const std::size_t e = 3 * std::size_t{g.hi_entries[k]};
+            fx -= g.force[e];
+            fy -= g.force[e + 1];
+            fz -= g.force[e + 2];
+            if constexpr (Torques) {
+                tx += g.torque_hi[e];
+                ty += g.torque_hi[e + 1];
+                tz += g.torque_hi[e + 2];
+            }
         }
-        out[3 * p] = x;
-        out[3 * p + 1] = y;
-        out[3 * p + 2] = z;
+        for (std::size_t e = 3 * std::size_t{g.lo_offsets[p]}; e < 3 * std::size_t{g.lo_offsets[p + 1]};
+             e += 3) {
+            fx += g.force[e];
+            fy += g.force[e + 1];
+            fz += g.force[e + 2];
+            if constexpr (Torques) {
+                tx += g.torque_lo[e];
+                ty += g.torque_lo[e + 1];
+                tz += g.torque_lo[e + 2];
+            }
+        }
+        force[3 * p] = fx;
+        force[3 * p + 1] = fy;
+        force[3 * p + 2] = fz;
+        if constexpr (Torques) {
+            torque[3 * p] = tx;
+            torque[3 * p + 1] = ty;
+            torque[3 * p + 2] = tz;
+        }
     }
 }
 
@@ -193,8 +230,9 @@ void Simulation::rebuild_neighbors() {
     grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
                      candidates_);
     table_.rebuild(candidates_, particles_.size());
-    slot_force_.resize(2 * table_.size());
-    slot_torque_.resize(model_.is_frictionless() ? 0 : 2 * table_.size());
+    entry_force_.resize(table_.size());
+    entry_torque_lo_.resize(model_.is_frictionless() ? 0 : table_.size());
+    entry_torque_hi_.resize(model_.is_frictionless() ? 0 : table_.size());
     const std::size_t n_chunks = (particles_.size() + chunk_particles - 1) / chunk_particles;
     chunk_tally_.resize(n_chunks);
     chunk_bad_entry_.resize(n_chunks);
@@ -210,8 +248,6 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const auto& lo_offsets = table_.lo_offsets();
     const auto& lo = table_.lo_index();
     const auto& hi = table_.hi_index();
-    const auto& lo_slot = table_.lo_slot();
-    const auto& hi_slot = table_.hi_slot();
     auto& states = table_.states();
     const bool frictionless = model_.is_frictionless();
     const auto& x = particles_.position;
@@ -234,9 +270,9 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             std::int64_t bad = -1;
             std::vector<ContactEvent>& events = chunk_events_[c];
             events.clear();
-            const ContactPhaseOutput output{slot_force_.data(),
-                                            frictionless ? nullptr : slot_torque_.data(),
-                                            lo_slot.data(), hi_slot.data(), &events, &tally, &bad};
+            const ContactPhaseOutput output{
+                entry_force_.data(), frictionless ? nullptr : entry_torque_lo_.data(),
+                frictionless ? nullptr : entry_torque_hi_.data(), &events, &tally, &bad};
             const std::size_t begin = lo_offsets[c * chunk_particles];
             const std::size_t end = lo_offsets[std::min(n_particles, (c + 1) * chunk_particles)];
             evaluate_contacts(model_, states, begin, end, input, output);
@@ -247,11 +283,12 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         // After the loop's barrier: every thread has finished its contacts.
 #pragma omp master
         t_contacts_done = omp_get_wtime();
-        // Gather each particle's slots, in the fixed entry order the table laid them out in,
-        // then kick, block by block of particles, on the flat doubles of the arrays.
-        const std::uint32_t* const offsets = table_.slot_offsets().data();
-        const double* const sf = slot_force_.data()->data();
-        const double* const st = frictionless ? nullptr : slot_torque_.data()->data();
+        // Sum each particle's entries, in entry order (ContactTable::hi_entries), then kick,
+        // block by block of particles, on the flat doubles of the arrays.
+        const GatherInput g{table_.hi_offsets().data(),     table_.hi_entries().data(),
+                            lo_offsets.data(),              entry_force_.data()->data(),
+                            frictionless ? nullptr : entry_torque_lo_.data()->data(),
+                            frictionless ? nullptr : entry_torque_hi_.data()->data()};
         double* const f = particles_.force.data()->data();
         double* const m = particles_.torque.data()->data();
         double* const v = particles_.velocity.data()->data();
@@ -261,12 +298,13 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         for (std::size_t b = 0; b < n_blocks; ++b) {
             const std::size_t p0 = b * integrate_block;
             const std::size_t p1 = std::min(n_particles, p0 + integrate_block);
-            sum_slots(offsets, sf, f, p0, p1);
-            if (kick) kick_block(v, f, h_over_m, p0, p1);
-            if (!frictionless) {
-                sum_slots(offsets, st, m, p0, p1);
+            if (frictionless) {
+                sum_entries<false>(g, f, nullptr, p0, p1);
+            } else {
+                sum_entries<true>(g, f, m, p0, p1);
                 if (kick) kick_block(w, m, h_over_i, p0, p1);
             }
+            if (kick) kick_block(v, f, h_over_m, p0, p1);
         }
     }
 

@@ -107,8 +107,7 @@ public:
 
 private:
     void rebuild_neighbors();
-    /// Forces and torques of every contact into its two force slots, then the per-particle
-    /// gather; with kick = true also the closing half kick. dt = 0 for the initial evaluation.
+    /// Forces and torques of every contact, stored per entry, then each particle's sum; with kick = true also the closing half kick. dt = 0 for the initial evaluation.
     void compute_forces(double dt, bool rotate_pointers, bool kick);
     /// Normal impulse returning an event's overshoot energy to the pair (i, j) (storage
     /// indices); see SimulationConfig::restore_event_overshoot.
@@ -129,8 +128,9 @@ private:
     CellGrid grid_;
     std::vector<Candidate> candidates_;
     ContactTable table_;
-    std::vector<Vec3> slot_force_;   ///< per force slot (ContactTable::slot_offsets) [N]
-    std::vector<Vec3> slot_torque_;  ///< per force slot, frictional models only [N m]
+    std::vector<Vec3> entry_force_;      ///< per table entry: force on its lo particle [N]
+    std::vector<Vec3> entry_torque_lo_;  ///< per entry, frictional models only [N m]
+    std::vector<Vec3> entry_torque_hi_;  ///< per entry, frictional models only [N m]
     std::vector<ContactTally> chunk_tally_;
     std::vector<std::int64_t> chunk_bad_entry_;
     std::vector<std::vector<ContactEvent>> chunk_events_;

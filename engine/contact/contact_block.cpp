@@ -20,10 +20,10 @@ bool finite(const ContactForces& f) {
 Vec3 unit_again(const Vec3& n) { return (0.5 * (3.0 - n.squaredNorm())) * n; }
 
 /// Entry e through evaluate() with its pointers already turned: updates its history, appends
-/// its event and the first non-finite entry, and returns the forces its slots get. The slots
-/// hold F(t + Δt) for the next opening kick: a contact created now acts from then on (its
+/// its event and the first non-finite entry, and returns the forces the entry stores. They
+/// are F(t + Δt) for the next opening kick: a contact created now acts from then on (its
 /// event takes it out of this closing kick); one broken now acts in this closing kick only,
-/// through its event, so its slots get zero.
+/// through its event, so it stores zero.
 ContactForces evaluate_and_book(const ContactModel& m, ContactArrays& states, std::size_t e,
                                 ContactState s, const PairMotion& motion, double dt,
                                 const ContactPhaseOutput& out) {
@@ -37,14 +37,13 @@ ContactForces evaluate_and_book(const ContactModel& m, ContactArrays& states, st
     return was_in_contact && !s.in_contact ? ContactForces{} : f;
 }
 
-/// Entry e's force into its two slots (−force on hi), its torques too unless frictionless.
-[[gnu::always_inline]] inline void write_slots(const ContactPhaseOutput& out, std::size_t e, const ContactForces& f,
-                 bool torques) {
-    out.slot_force[out.lo_slot[e]] = f.force_lo;
-    out.slot_force[out.hi_slot[e]] = -f.force_lo;
+/// Entry e's force, and its torques unless frictionless, into the entry's outputs.
+[[gnu::always_inline]] inline void write_entry(const ContactPhaseOutput& out, std::size_t e,
+                                               const ContactForces& f, bool torques) {
+    out.force[e] = f.force_lo;
     if (torques) {
-        out.slot_torque[out.lo_slot[e]] = f.torque_lo;
-        out.slot_torque[out.hi_slot[e]] = f.torque_hi;
+        out.torque_lo[e] = f.torque_lo;
+        out.torque_hi[e] = f.torque_hi;
     }
 }
 
@@ -68,7 +67,7 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
         // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1 for the drag: second order (physics.md §4).
         motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
     }
-    write_slots(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
+    write_entry(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
 }
 
 /**
@@ -382,8 +381,8 @@ template <bool Frictional, bool Damped>
         finite_lane[l] = t - t == 0.0 ? 1.0 : 0.0;
     }
 
-    // Slow lanes through evaluate(), in entry order; then the ledger, the slots and the checks
-    // in entry order.
+    // Slow lanes through evaluate(), in entry order; then the ledger, the outputs and the
+    // checks in entry order.
     ContactTally& tally = *out.tally;
     for (int l = 0; l < n; ++l) {
         const std::size_t e = b + static_cast<std::size_t>(l);
@@ -410,19 +409,18 @@ template <bool Frictional, bool Damped>
                 *out.bad_entry = static_cast<std::int64_t>(e);
             }
         }
-        write_slots(out, e, f, Frictional);
+        write_entry(out, e, f, Frictional);
     }
 }
 
-/// Asks the caches for what the block at entry b will read and write at its hi particles,
-/// which lie anywhere in memory (the lo particles and the entry fields are sequential, and
-/// the hardware prefetcher already streams them): their kinematics and their force slots.
-/// Issued a block ahead, the loads overlap the arithmetic of the block in between; at
-/// N_tot = 1e5, where the particle arrays no longer fit in cache, they were the largest cost.
+/// Asks the caches for what the block at entry b will read at its hi particles, which lie
+/// anywhere in memory (the lo particles and the entry fields are sequential, and the
+/// hardware prefetcher already streams them). Issued a block ahead, the loads overlap the
+/// arithmetic of the block in between; at N_tot = 1e5, where the particle arrays no longer
+/// fit in cache, they were the largest cost.
 template <bool Frictional, bool Damped>
 [[gnu::always_inline]] inline void prefetch_hi_side(std::size_t b, std::size_t end,
-                                                    const ContactPhaseInput& in,
-                                                    const ContactPhaseOutput& out) {
+                                                    const ContactPhaseInput& in) {
     const std::size_t stop = std::min(end, b + block_size);
     for (std::size_t e = b; e < stop; ++e) {
         const std::uint32_t j = in.hi[e];
@@ -430,8 +428,6 @@ template <bool Frictional, bool Damped>
         __builtin_prefetch(in.velocity[j].data());
         if constexpr (Frictional) __builtin_prefetch(in.angular_velocity[j].data());
         if constexpr (Damped) __builtin_prefetch(in.force_old[j].data());
-        __builtin_prefetch(out.slot_force[out.hi_slot[e]].data(), 1);
-        if constexpr (Frictional) __builtin_prefetch(out.slot_torque[out.hi_slot[e]].data(), 1);
     }
 }
 
@@ -456,7 +452,7 @@ DUSTDEM_CONTACT_CLONES void evaluate_blocks(const ContactModel& m, ContactArrays
                                             const ContactPhaseOutput& out) {
     for (std::size_t b = begin; b < end; b += block_size) {
         const int n = static_cast<int>(std::min<std::size_t>(block_size, end - b));
-        prefetch_hi_side<Frictional, Damped>(b + block_size, end, in, out);
+        prefetch_hi_side<Frictional, Damped>(b + block_size, end, in);
         evaluate_block<Frictional, Damped>(m, states, b, n, in, out);
     }
 }

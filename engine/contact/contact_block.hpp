@@ -1,8 +1,9 @@
 #pragma once
 /**
  * The contact phase of a force evaluation: every candidate pair of a run of table entries
- * turned into forces and torques in its two force slots, with its history updated and its
- * ledger increments summed (Simulation::compute_forces calls it per chunk of entries).
+ * turned into its force and torques, stored per entry, with its history updated and its
+ * ledger increments summed (Simulation::compute_forces calls it per chunk of entries, and
+ * then sums each particle's entries).
  *
  * evaluate_contacts() works on blocks of consecutive entries whose fields (ContactArrays) and
  * gathered kinematics are plain arrays, in `#pragma omp simd` loops the compiler vectorises:
@@ -52,10 +53,9 @@ struct ContactPhaseInput {
 /// Where the contact phase writes. Events are appended in entry order; `bad_entry` gets the
 /// first entry (if it is still −1) whose force or torque is not finite.
 struct ContactPhaseOutput {
-    Vec3* slot_force;               ///< per force slot [N]
-    Vec3* slot_torque;              ///< per force slot [N m]; nullptr if frictionless
-    const std::uint32_t* lo_slot;   ///< each entry's slot at its lo particle
-    const std::uint32_t* hi_slot;   ///< each entry's slot at its hi particle
+    Vec3* force;      ///< per entry: the force on its lo particle (−force on hi) [N]
+    Vec3* torque_lo;  ///< per entry: the torque on its lo particle [N m]; nullptr if frictionless
+    Vec3* torque_hi;  ///< per entry: the torque on its hi particle [N m]; nullptr if frictionless
     std::vector<ContactEvent>* events;
     ContactTally* tally;
     std::int64_t* bad_entry;

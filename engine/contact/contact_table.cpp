@@ -44,26 +44,22 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
     keys_.swap(new_keys_);
     states_.swap(new_states_);
 
-    offsets_.assign(n_particles + 1, 0);
     lo_offsets_.assign(n_particles + 1, 0);
+    hi_offsets_.assign(n_particles + 1, 0);
     for (std::size_t e = 0; e < n_new; ++e) {
-        ++offsets_[lo_index_[e] + 1];
-        ++offsets_[hi_index_[e] + 1];
         ++lo_offsets_[lo_index_[e] + 1];
+        ++hi_offsets_[hi_index_[e] + 1];
     }
     for (std::size_t p = 0; p < n_particles; ++p) {
-        offsets_[p + 1] += offsets_[p];
         lo_offsets_[p + 1] += lo_offsets_[p];
+        hi_offsets_[p + 1] += hi_offsets_[p];
     }
-    lo_slot_.resize(n_new);
-    hi_slot_.resize(n_new);
+    hi_entries_.resize(n_new);
     std::vector<std::uint32_t>& fill = new_fill_;
-    fill.assign(offsets_.begin(), offsets_.end() - 1);
+    fill.assign(hi_offsets_.begin(), hi_offsets_.end() - 1);
     for (std::size_t e = 0; e < n_new; ++e) {
-        lo_slot_[e] = fill[lo_index_[e]]++;
-        hi_slot_[e] = fill[hi_index_[e]]++;
+        hi_entries_[fill[hi_index_[e]]++] = static_cast<std::uint32_t>(e);
     }
-
 }
 
 std::size_t ContactTable::count_in_contact() const {

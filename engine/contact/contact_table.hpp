@@ -9,8 +9,8 @@
  * rebuild(candidates) merges a new sorted candidate list in O(n): a pair already present
  * keeps its state, a new one starts from the default state, and a pair that is no longer a
  * candidate is dropped, which is legal only if it is not in contact (checked always: the
- * neighbour cutoff must cover 2 r1 + δ_c + skin). It also lays out each particle's force
- * slots (slot_offsets).
+ * neighbour cutoff must cover 2 r1 + δ_c + skin). It also lists each particle's entries
+ * (lo_offsets, hi_offsets and hi_entries).
  */
 
 #include <cstddef>
@@ -42,14 +42,12 @@ public:
     ContactState state(std::size_t e) const { return states_.get(e); }
     void set_state(std::size_t e, const ContactState& s) { states_.set(e, s); }
 
-    /// Force slots in CSR form, two per entry: particle p owns the slots
-    /// [slot_offsets()[p], slot_offsets()[p+1]), one for each of its entries in entry order.
-    /// Entry e's contributions to its lo and hi particles go to lo_slot()[e] and hi_slot()[e];
-    /// summing each particle's slots in order is then a sequential read, and the order of
-    /// every force sum is fixed by the table alone.
-    const std::vector<std::uint32_t>& slot_offsets() const { return offsets_; }
-    const std::vector<std::uint32_t>& lo_slot() const { return lo_slot_; }
-    const std::vector<std::uint32_t>& hi_slot() const { return hi_slot_; }
+    /// For each particle p, the entries in which it is the hi particle, in entry order:
+    /// hi_entries()[hi_offsets()[p] .. hi_offsets()[p+1]) (CSR form). With lo_offsets() (for a
+    /// table keyed by storage index) they list every entry of p, so its force sum can run in
+    /// entry order: its hi entries first (their lo is smaller), then its lo entries.
+    const std::vector<std::uint32_t>& hi_offsets() const { return hi_offsets_; }
+    const std::vector<std::uint32_t>& hi_entries() const { return hi_entries_; }
 
     /// For a table keyed by storage index (as Simulation keys it; entries are then sorted by
     /// lo_index): the entries of lo particle p are [lo_offsets()[p], lo_offsets()[p+1]).
@@ -62,7 +60,7 @@ private:
     std::vector<PairKey> keys_;
     std::vector<std::uint32_t> lo_index_, hi_index_;
     ContactArrays states_;
-    std::vector<std::uint32_t> offsets_, lo_slot_, hi_slot_, lo_offsets_;
+    std::vector<std::uint32_t> lo_offsets_, hi_offsets_, hi_entries_;
     // Scratch for rebuild, kept to avoid reallocating.
     std::vector<PairKey> new_keys_;
     ContactArrays new_states_;

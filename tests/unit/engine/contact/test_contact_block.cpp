@@ -1,8 +1,9 @@
 // evaluate_contacts() of engine/contact/contact_block.hpp, the vectorised contact phase,
 // against evaluate_contacts_one_by_one(), which runs evaluate() per entry: bitwise equal
-// histories, slots, events, ledger and bad-entry index for every model, on entry sets that
-// mix every lane kind a block can hold (out of range, created, breaking, live, clamping in
-// each mode, Newton's closed-form fallback) and run counts that leave partial blocks.
+// histories, per-entry forces and torques, events, ledger and bad-entry index for every
+// model, on entry sets that mix every lane kind a block can hold (out of range, created,
+// breaking, live, clamping in each mode, Newton's closed-form fallback) and run counts that
+// leave partial blocks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +31,7 @@ bool same_bits(const Vec3& a, const Vec3& b) {
 /// Pairs (2k, 2k+1) of particles, one entry each, with the kinds of contact below.
 struct Scene {
     std::vector<Vec3> x, v, w, f;
-    std::vector<std::uint32_t> lo, hi, lo_slot, hi_slot;
+    std::vector<std::uint32_t> lo, hi;
     ContactArrays states;
 };
 
@@ -83,15 +84,13 @@ Scene make_scene(std::size_t entries, std::uint64_t seed) {
         }
         s.lo.push_back(static_cast<std::uint32_t>(2 * e));
         s.hi.push_back(static_cast<std::uint32_t>(2 * e + 1));
-        s.lo_slot.push_back(static_cast<std::uint32_t>(2 * e));
-        s.hi_slot.push_back(static_cast<std::uint32_t>(2 * e + 1));
     }
     return s;
 }
 
 struct Outcome {
     ContactArrays states;
-    std::vector<Vec3> slot_force, slot_torque;
+    std::vector<Vec3> force, torque_lo, torque_hi;
     std::vector<ContactEvent> events;
     ContactTally tally;
     std::int64_t bad = -1;
@@ -100,14 +99,17 @@ struct Outcome {
 Outcome run(const ContactModel& m, Scene s, bool blocks) {
     Outcome o;
     const std::size_t n = s.lo.size();
-    o.slot_force.assign(2 * n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-    o.slot_torque.assign(2 * n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    o.force.assign(n, nan);
+    o.torque_lo.assign(n, nan);
+    o.torque_hi.assign(n, nan);
     const ContactPhaseInput in{s.x.data(), s.v.data(), s.w.data(), s.f.data(), s.lo.data(),
                                s.hi.data(), dt, !m.is_frictionless(), m.damping.has_value(),
                                0.5 * dt / ice.mass};
-    const ContactPhaseOutput out{o.slot_force.data(),
-                                 m.is_frictionless() ? nullptr : o.slot_torque.data(),
-                                 s.lo_slot.data(), s.hi_slot.data(), &o.events, &o.tally, &o.bad};
+    const bool frictionless = m.is_frictionless();
+    const ContactPhaseOutput out{o.force.data(), frictionless ? nullptr : o.torque_lo.data(),
+                                 frictionless ? nullptr : o.torque_hi.data(), &o.events, &o.tally,
+                                 &o.bad};
     // Two runs of the table, split off the block grid, as a chunk boundary splits it.
     const std::size_t split = n / 3;
     if (blocks) {
@@ -132,10 +134,11 @@ void expect_bitwise_equal(const Outcome& a, const Outcome& b, bool frictional) {
         EXPECT_TRUE(same_bits(sa.normal, sb.normal)) << "entry " << e;
         EXPECT_TRUE(same_bits(sa.twist, sb.twist)) << "entry " << e;
     }
-    for (std::size_t k = 0; k < 2 * n; ++k) {
-        EXPECT_TRUE(same_bits(a.slot_force[k], b.slot_force[k])) << "slot " << k;
+    for (std::size_t e = 0; e < n; ++e) {
+        EXPECT_TRUE(same_bits(a.force[e], b.force[e])) << "entry " << e;
         if (frictional) {
-            EXPECT_TRUE(same_bits(a.slot_torque[k], b.slot_torque[k])) << "slot " << k;
+            EXPECT_TRUE(same_bits(a.torque_lo[e], b.torque_lo[e])) << "entry " << e;
+            EXPECT_TRUE(same_bits(a.torque_hi[e], b.torque_hi[e])) << "entry " << e;
         }
     }
     ASSERT_EQ(a.events.size(), b.events.size());

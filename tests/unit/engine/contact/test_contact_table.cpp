@@ -44,14 +44,16 @@ TEST(ContactTable, DroppingALiveContactIsAnError) {
     }
 }
 
-TEST(ContactTable, ForceSlotsListEveryEntryOfEachParticleInEntryOrder) {
+TEST(ContactTable, HiEntriesListTheEntriesOfEachParticleAsHiInEntryOrder) {
     ContactTable t;
-    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3);
-    ASSERT_EQ(t.slot_offsets(), (std::vector<std::uint32_t>{0, 2, 4, 6}));
-    // Particle 0: entries 0, 1 as lo; particle 1: entry 0 as hi, entry 2 as lo; particle 2:
-    // entries 1, 2 as hi — each particle's slots in entry order.
-    EXPECT_EQ(t.lo_slot(), (std::vector<std::uint32_t>{0, 1, 3}));
-    EXPECT_EQ(t.hi_slot(), (std::vector<std::uint32_t>{2, 4, 5}));
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2), pair(1, 3), pair(2, 3)}, 4);
+    // Particle 0 is hi of none; 1 of entry 0; 2 of entries 1, 2; 3 of entries 3, 4.
+    EXPECT_EQ(t.hi_offsets(), (std::vector<std::uint32_t>{0, 0, 1, 3, 5}));
+    EXPECT_EQ(t.hi_entries(), (std::vector<std::uint32_t>{0, 1, 2, 3, 4}));
+    // After a rebuild that drops and adds pairs, the lists follow the new entries.
+    t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4);
+    EXPECT_EQ(t.hi_offsets(), (std::vector<std::uint32_t>{0, 0, 0, 1, 3}));
+    EXPECT_EQ(t.hi_entries(), (std::vector<std::uint32_t>{1, 0, 2}));
 }
 
 TEST(ContactTable, LoOffsetsDelimitEachParticlesEntriesAsLo) {
