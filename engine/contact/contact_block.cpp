@@ -381,12 +381,27 @@ template <bool Frictional, bool Damped>
         finite_lane[l] = t - t == 0.0 ? 1.0 : 0.0;
     }
 
-    // Slow lanes through evaluate(), in entry order; then the ledger, the outputs and the
-    // checks in entry order.
+    // Every lane's outputs as the fast path computed them (zero for a slow lane; evaluate()
+    // overwrites those below).
+    auto store = [n](Vec3* to, const double* ax, const double* ay, const double* az) {
+        double* flat = to->data();
+#pragma omp simd
+        for (int l = 0; l < n; ++l) {
+            flat[3 * l] = ax[l];
+            flat[3 * l + 1] = ay[l];
+            flat[3 * l + 2] = az[l];
+        }
+    };
+    store(out.force + b, fx, fy, fz);
+    if constexpr (Frictional) {
+        store(out.torque_lo + b, tlx, tly, tlz);
+        store(out.torque_hi + b, thx, thy, thz);
+    }
+
+    // Slow lanes through evaluate(), and the ledger and the checks, in entry order.
     ContactTally& tally = *out.tally;
     for (int l = 0; l < n; ++l) {
         const std::size_t e = b + static_cast<std::size_t>(l);
-        ContactForces f;
         if (slow[l] != 0) {
             ContactState s = st.get(e);
             if constexpr (Frictional) {
@@ -395,13 +410,8 @@ template <bool Frictional, bool Damped>
             }
             PairMotion motion{Vec3(sx[l], sy[l], sz[l]), Vec3(vx[l], vy[l], vz[l]), Vec3::Zero()};
             if constexpr (Frictional) motion.angular_velocity = Vec3(wx[l], wy[l], wz[l]);
-            f = evaluate_and_book(m, st, e, s, motion, dt, out);
+            write_entry(out, e, evaluate_and_book(m, st, e, s, motion, dt, out), Frictional);
         } else {
-            f.force_lo = Vec3(fx[l], fy[l], fz[l]);
-            if constexpr (Frictional) {
-                f.torque_lo = Vec3(tlx[l], tly[l], tlz[l]);
-                f.torque_hi = Vec3(thx[l], thy[l], thz[l]);
-            }
             if constexpr (Damped) {
                 if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
             }
@@ -409,7 +419,6 @@ template <bool Frictional, bool Damped>
                 *out.bad_entry = static_cast<std::int64_t>(e);
             }
         }
-        write_entry(out, e, f, Frictional);
     }
 }
 
