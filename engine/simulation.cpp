@@ -22,60 +22,61 @@ namespace {
 /// (2048-entry chunks left one thread 15 % more work at N_tot = 20,000).
 constexpr std::size_t chunk_particles = 256;
 
-/// Particles per block of the kick–drift loops (a few kB of each array: in L1).
-constexpr std::size_t integrate_block = 512;
+/// Particles per block of the kick–drift loops and the force sums (a few kB of each array:
+/// in L1).
+constexpr std::size_t particle_block = 512;
 
-/// Where sum_entries reads: the table's lists of each particle's entries and the contact
-/// phase's per-entry outputs, 3-vectors as flat doubles.
-struct GatherInput {
-    const std::uint32_t* hi_offsets;  ///< ContactTable::hi_offsets
-    const std::uint32_t* hi_entries;  ///< ContactTable::hi_entries
-    const std::uint32_t* lo_offsets;  ///< ContactTable::lo_offsets
-    const double* force;              ///< per entry, on lo [N]
-    const double* torque_lo;          ///< per entry [N m]
-    const double* torque_hi;          ///< per entry [N m]
+/// Where sum_block reads: the table's entry lists and the contact phase's per-entry
+/// outputs, 3-vectors as flat doubles.
+struct SumInput {
+    const std::uint32_t* lo;                ///< ContactTable::lo_index
+    const std::uint32_t* hi;                ///< ContactTable::hi_index
+    const std::uint32_t* lo_offsets;        ///< ContactTable::lo_offsets
+    const std::uint32_t* crossing_offsets;  ///< ContactTable::crossing_offsets (particle_block)
+    const std::uint32_t* crossing_entries;  ///< ContactTable::crossing_entries
+    const double* force;                    ///< per entry, on lo [N]
+    const double* torque_lo;                ///< per entry [N m]
+    const double* torque_hi;                ///< per entry [N m]
 };
 
-/// The force (and with Torques the torque) on each particle p in [p0, p1): the sum over its
-/// entries in entry order, from +0 — its hi entries (−force, torque_hi), then its lo ones
-/// (force, torque_lo). One loop for both sums: a count the branch predictor cannot learn
-/// costs one mispredicted exit per particle, not two.
+/// The force (and with Torques the torque) on each particle of block b, [p0, p1): for each
+/// particle the sum over its entries in entry order, from +0 — force on lo, −force on hi,
+/// torque_lo on lo, torque_hi on hi. The entries reaching into the block from an earlier one
+/// come first in entry order, then the block's lo range, which holds all its other entries;
+/// each is added where it lands, so no particle's entries need a list of their own (a list
+/// per particle meant an index load, then a load anywhere, then a mispredicted loop exit).
 template <bool Torques>
-void sum_entries(const GatherInput& g, double* force, double* torque, std::size_t p0,
-                 std::size_t p1) {
-    for (std::size_t p = p0; p < p1; ++p) {
-        double fx = 0.0, fy = 0.0, fz = 0.0;
-        double tx = 0.0, ty = 0.0, tz = 0.0;
-        for (std::uint32_t k = g.hi_offsets[p]; k < g.hi_offsets[p + 1]; ++k) {
-            const std::size_t e = 3 * std::size_t{g.hi_entries[k]};
-            fx -= g.force[e];
-            fy -= g.force[e + 1];
-            fz -= g.force[e + 2];
-            if constexpr (Torques) {
-                tx += g.torque_hi[e];
-                ty += g.torque_hi[e + 1];
-                tz += g.torque_hi[e + 2];
-            }
-        }
-        for (std::size_t e = 3 * std::size_t{g.lo_offsets[p]}; e < 3 * std::size_t{g.lo_offsets[p + 1]};
-             e += 3) {
-            fx += g.force[e];
-            fy += g.force[e + 1];
-            fz += g.force[e + 2];
-            if constexpr (Torques) {
-                tx += g.torque_lo[e];
-                ty += g.torque_lo[e + 1];
-                tz += g.torque_lo[e + 2];
-            }
-        }
-        force[3 * p] = fx;
-        force[3 * p + 1] = fy;
-        force[3 * p + 2] = fz;
+void sum_block(const SumInput& g, std::size_t b, std::size_t p0, std::size_t p1, double* force,
+               double* torque) {
+    for (std::size_t k = 3 * p0; k < 3 * p1; ++k) force[k] = 0.0;
+    if constexpr (Torques) {
+        for (std::size_t k = 3 * p0; k < 3 * p1; ++k) torque[k] = 0.0;
+    }
+    auto on_hi = [&](std::size_t e) {
+        const std::size_t j = 3 * std::size_t{g.hi[e]};
+        force[j] -= g.force[3 * e];
+        force[j + 1] -= g.force[3 * e + 1];
+        force[j + 2] -= g.force[3 * e + 2];
         if constexpr (Torques) {
-            torque[3 * p] = tx;
-            torque[3 * p + 1] = ty;
-            torque[3 * p + 2] = tz;
+            torque[j] += g.torque_hi[3 * e];
+            torque[j + 1] += g.torque_hi[3 * e + 1];
+            torque[j + 2] += g.torque_hi[3 * e + 2];
         }
+    };
+    for (std::uint32_t k = g.crossing_offsets[b]; k < g.crossing_offsets[b + 1]; ++k) {
+        on_hi(g.crossing_entries[k]);
+    }
+    for (std::size_t e = g.lo_offsets[p0]; e < g.lo_offsets[p1]; ++e) {
+        const std::size_t i = 3 * std::size_t{g.lo[e]};
+        force[i] += g.force[3 * e];
+        force[i + 1] += g.force[3 * e + 1];
+        force[i + 2] += g.force[3 * e + 2];
+        if constexpr (Torques) {
+            torque[i] += g.torque_lo[3 * e];
+            torque[i + 1] += g.torque_lo[3 * e + 1];
+            torque[i + 2] += g.torque_lo[3 * e + 2];
+        }
+        if (g.hi[e] < p1) on_hi(e);
     }
 }
 
@@ -229,7 +230,7 @@ void Simulation::rebuild_neighbors() {
     // the table, which keeps each thread's particles in its own cache.
     grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
                      candidates_);
-    table_.rebuild(candidates_, particles_.size());
+    table_.rebuild(candidates_, particles_.size(), particle_block);
     entry_force_.resize(table_.size());
     entry_torque_lo_.resize(model_.is_frictionless() ? 0 : table_.size());
     entry_torque_hi_.resize(model_.is_frictionless() ? 0 : table_.size());
@@ -283,25 +284,29 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
         // After the loop's barrier: every thread has finished its contacts.
 #pragma omp master
         t_contacts_done = omp_get_wtime();
-        // Sum each particle's entries, in entry order (ContactTable::hi_entries), then kick,
-        // block by block of particles, on the flat doubles of the arrays.
-        const GatherInput g{table_.hi_offsets().data(),     table_.hi_entries().data(),
-                            lo_offsets.data(),              entry_force_.data()->data(),
-                            frictionless ? nullptr : entry_torque_lo_.data()->data(),
-                            frictionless ? nullptr : entry_torque_hi_.data()->data()};
+        // Sum each particle's entries in entry order, then kick, block by block of
+        // particles, on the flat doubles of the arrays.
+        const SumInput g{lo.data(),
+                         hi.data(),
+                         lo_offsets.data(),
+                         table_.crossing_offsets().data(),
+                         table_.crossing_entries().data(),
+                         entry_force_.data()->data(),
+                         frictionless ? nullptr : entry_torque_lo_.data()->data(),
+                         frictionless ? nullptr : entry_torque_hi_.data()->data()};
         double* const f = particles_.force.data()->data();
         double* const m = particles_.torque.data()->data();
         double* const v = particles_.velocity.data()->data();
         double* const w = particles_.angular_velocity.data()->data();
-        const std::size_t n_blocks = (n_particles + integrate_block - 1) / integrate_block;
+        const std::size_t n_blocks = (n_particles + particle_block - 1) / particle_block;
 #pragma omp for schedule(static)
         for (std::size_t b = 0; b < n_blocks; ++b) {
-            const std::size_t p0 = b * integrate_block;
-            const std::size_t p1 = std::min(n_particles, p0 + integrate_block);
+            const std::size_t p0 = b * particle_block;
+            const std::size_t p1 = std::min(n_particles, p0 + particle_block);
             if (frictionless) {
-                sum_entries<false>(g, f, nullptr, p0, p1);
+                sum_block<false>(g, b, p0, p1, f, nullptr);
             } else {
-                sum_entries<true>(g, f, m, p0, p1);
+                sum_block<true>(g, b, p0, p1, f, m);
                 if (kick) kick_block(w, m, h_over_i, p0, p1);
             }
             if (kick) kick_block(v, f, h_over_m, p0, p1);
@@ -389,12 +394,12 @@ void Simulation::step() {
     const double* const f = particles_.force.data()->data();
     const double* const m = particles_.torque.data()->data();
     const double* const x0 = position_at_rebuild_.data()->data();
-    const std::size_t n_blocks = (n + integrate_block - 1) / integrate_block;
+    const std::size_t n_blocks = (n + particle_block - 1) / particle_block;
 #pragma omp parallel for schedule(static) num_threads(threads_) \
     reduction(max : max_move2) reduction(min : first_bad)
     for (std::size_t b = 0; b < n_blocks; ++b) {
-        const std::size_t p0 = b * integrate_block;
-        const std::size_t p1 = std::min(n, p0 + integrate_block);
+        const std::size_t p0 = b * particle_block;
+        const std::size_t p1 = std::min(n, p0 + particle_block);
 #pragma omp simd
         for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
             v[k] += h_over_m * f[k];

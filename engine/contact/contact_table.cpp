@@ -7,7 +7,8 @@
 
 namespace dem {
 
-void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles) {
+void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
+                           std::size_t block_particles) {
     const std::size_t n_new = candidates.size();
     new_keys_.resize(n_new);
     new_states_.resize(n_new);
@@ -45,20 +46,26 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
     states_.swap(new_states_);
 
     lo_offsets_.assign(n_particles + 1, 0);
-    hi_offsets_.assign(n_particles + 1, 0);
+    for (std::size_t e = 0; e < n_new; ++e) ++lo_offsets_[lo_index_[e] + 1];
+    for (std::size_t p = 0; p < n_particles; ++p) lo_offsets_[p + 1] += lo_offsets_[p];
+
+    DEM_CHECK(block_particles >= 1, "block_particles must be >= 1");
+    const std::size_t n_blocks = (n_particles + block_particles - 1) / block_particles;
+    auto crosses = [&](std::size_t e) {
+        return lo_index_[e] / block_particles != hi_index_[e] / block_particles;
+    };
+    crossing_offsets_.assign(n_blocks + 1, 0);
     for (std::size_t e = 0; e < n_new; ++e) {
-        ++lo_offsets_[lo_index_[e] + 1];
-        ++hi_offsets_[hi_index_[e] + 1];
+        if (crosses(e)) ++crossing_offsets_[hi_index_[e] / block_particles + 1];
     }
-    for (std::size_t p = 0; p < n_particles; ++p) {
-        lo_offsets_[p + 1] += lo_offsets_[p];
-        hi_offsets_[p + 1] += hi_offsets_[p];
-    }
-    hi_entries_.resize(n_new);
+    for (std::size_t b = 0; b < n_blocks; ++b) crossing_offsets_[b + 1] += crossing_offsets_[b];
+    crossing_entries_.resize(crossing_offsets_[n_blocks]);
     std::vector<std::uint32_t>& fill = new_fill_;
-    fill.assign(hi_offsets_.begin(), hi_offsets_.end() - 1);
+    fill.assign(crossing_offsets_.begin(), crossing_offsets_.end() - 1);
     for (std::size_t e = 0; e < n_new; ++e) {
-        hi_entries_[fill[hi_index_[e]]++] = static_cast<std::uint32_t>(e);
+        if (crosses(e)) {
+            crossing_entries_[fill[hi_index_[e] / block_particles]++] = static_cast<std::uint32_t>(e);
+        }
     }
 }
 

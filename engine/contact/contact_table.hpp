@@ -9,8 +9,9 @@
  * rebuild(candidates) merges a new sorted candidate list in O(n): a pair already present
  * keeps its state, a new one starts from the default state, and a pair that is no longer a
  * candidate is dropped, which is legal only if it is not in contact (checked always: the
- * neighbour cutoff must cover 2 r1 + δ_c + skin). It also lists each particle's entries
- * (lo_offsets, hi_offsets and hi_entries).
+ * neighbour cutoff must cover 2 r1 + δ_c + skin). It also lists each particle's entries as
+ * lo (lo_offsets) and, per block of particles, the entries that reach into the block from an
+ * earlier one (crossing_entries).
  */
 
 #include <cstddef>
@@ -27,9 +28,11 @@ namespace dem {
 class ContactTable {
 public:
     /// Replaces the candidate set (sorted by key, no duplicates), keeping state of pairs that
-    /// stay; rebuilds the per-particle adjacency for n_particles particles. Throws
-    /// SimulationError if a pair in contact would be dropped.
-    void rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles);
+    /// stay; rebuilds the per-particle adjacency for n_particles particles, and the crossing
+    /// lists for blocks of block_particles (≥ 1) particles. Throws SimulationError if a pair
+    /// in contact would be dropped.
+    void rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
+                 std::size_t block_particles);
 
     std::size_t size() const { return keys_.size(); }
     const std::vector<PairKey>& keys() const { return keys_; }
@@ -42,12 +45,15 @@ public:
     ContactState state(std::size_t e) const { return states_.get(e); }
     void set_state(std::size_t e, const ContactState& s) { states_.set(e, s); }
 
-    /// For each particle p, the entries in which it is the hi particle, in entry order:
-    /// hi_entries()[hi_offsets()[p] .. hi_offsets()[p+1]) (CSR form). With lo_offsets() (for a
-    /// table keyed by storage index) they list every entry of p, so its force sum can run in
-    /// entry order: its hi entries first (their lo is smaller), then its lo entries.
-    const std::vector<std::uint32_t>& hi_offsets() const { return hi_offsets_; }
-    const std::vector<std::uint32_t>& hi_entries() const { return hi_entries_; }
+    /// For a table keyed by storage index (entries sorted by lo_index), with the particles
+    /// split into blocks of `block_particles` consecutive indices (rebuild's argument): the
+    /// entries whose hi particle lies in block b and whose lo particle lies in an earlier
+    /// block, in entry order, are crossing_entries()[crossing_offsets()[b] ..
+    /// crossing_offsets()[b+1]). Every other entry of a block's particles has its lo in the
+    /// block, i.e. lies in the block's lo range (lo_offsets), and comes after these in entry
+    /// order: a block's force sums can then run in entry order with the block alone.
+    const std::vector<std::uint32_t>& crossing_offsets() const { return crossing_offsets_; }
+    const std::vector<std::uint32_t>& crossing_entries() const { return crossing_entries_; }
 
     /// For a table keyed by storage index (as Simulation keys it; entries are then sorted by
     /// lo_index): the entries of lo particle p are [lo_offsets()[p], lo_offsets()[p+1]).
@@ -60,7 +66,7 @@ private:
     std::vector<PairKey> keys_;
     std::vector<std::uint32_t> lo_index_, hi_index_;
     ContactArrays states_;
-    std::vector<std::uint32_t> lo_offsets_, hi_offsets_, hi_entries_;
+    std::vector<std::uint32_t> lo_offsets_, crossing_offsets_, crossing_entries_;
     // Scratch for rebuild, kept to avoid reallocating.
     std::vector<PairKey> new_keys_;
     ContactArrays new_states_;

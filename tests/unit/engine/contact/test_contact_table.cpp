@@ -11,13 +11,13 @@ Candidate pair(ParticleId lo, ParticleId hi) { return {PairKey{lo, hi}, lo, hi};
 
 TEST(ContactTable, KeepsStateOfPairsThatStayAndResetsNewOnes) {
     ContactTable t;
-    t.rebuild({pair(0, 1), pair(1, 2)}, 4);
+    t.rebuild({pair(0, 1), pair(1, 2)}, 4, 4);
     ContactState live;
     live.in_contact = true;
     live.twist = 0.01;
     live.pointer_lo = Vec3(0.0, 0.6, 0.8);
     t.set_state(1, live);
-    t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4);
+    t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4, 4);
     ASSERT_EQ(t.size(), 3u);
     EXPECT_EQ(t.keys()[1], (PairKey{1, 2}));
     EXPECT_TRUE(t.state(1).in_contact);
@@ -31,34 +31,40 @@ TEST(ContactTable, KeepsStateOfPairsThatStayAndResetsNewOnes) {
 
 TEST(ContactTable, DroppingALiveContactIsAnError) {
     ContactTable t;
-    t.rebuild({pair(0, 1), pair(2, 3)}, 4);
+    t.rebuild({pair(0, 1), pair(2, 3)}, 4, 4);
     ContactState live;
     live.in_contact = true;
     t.set_state(0, live);
-    EXPECT_NO_THROW(t.rebuild({pair(0, 1)}, 4)) << "a non-contact may be dropped";
+    EXPECT_NO_THROW(t.rebuild({pair(0, 1)}, 4, 4)) << "a non-contact may be dropped";
     try {
-        t.rebuild({pair(2, 3)}, 4);
+        t.rebuild({pair(2, 3)}, 4, 4);
         FAIL() << "expected SimulationError";
     } catch (const SimulationError& e) {
         EXPECT_NE(std::string(e.what()).find("(0, 1)"), std::string::npos) << e.what();
     }
 }
 
-TEST(ContactTable, HiEntriesListTheEntriesOfEachParticleAsHiInEntryOrder) {
+TEST(ContactTable, CrossingEntriesListTheEntriesReachingIntoABlockFromAnEarlierOne) {
     ContactTable t;
-    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2), pair(1, 3), pair(2, 3)}, 4);
-    // Particle 0 is hi of none; 1 of entry 0; 2 of entries 1, 2; 3 of entries 3, 4.
-    EXPECT_EQ(t.hi_offsets(), (std::vector<std::uint32_t>{0, 0, 1, 3, 5}));
-    EXPECT_EQ(t.hi_entries(), (std::vector<std::uint32_t>{0, 1, 2, 3, 4}));
+    // Blocks of 2 particles: {0, 1}, {2, 3}, {4}.
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2), pair(1, 4), pair(2, 3), pair(3, 4)}, 5, 2);
+    // Into block 1 from block 0: entries 1 (0, 2) and 2 (1, 2); into block 2: entries 3
+    // (1, 4) and 5 (3, 4); (0, 1) and (2, 3) stay in their block.
+    EXPECT_EQ(t.crossing_offsets(), (std::vector<std::uint32_t>{0, 0, 2, 4}));
+    EXPECT_EQ(t.crossing_entries(), (std::vector<std::uint32_t>{1, 2, 3, 5}));
     // After a rebuild that drops and adds pairs, the lists follow the new entries.
-    t.rebuild({pair(0, 3), pair(1, 2), pair(2, 3)}, 4);
-    EXPECT_EQ(t.hi_offsets(), (std::vector<std::uint32_t>{0, 0, 0, 1, 3}));
-    EXPECT_EQ(t.hi_entries(), (std::vector<std::uint32_t>{1, 0, 2}));
+    t.rebuild({pair(0, 3), pair(2, 3), pair(2, 4)}, 5, 2);
+    EXPECT_EQ(t.crossing_offsets(), (std::vector<std::uint32_t>{0, 0, 1, 2}));
+    EXPECT_EQ(t.crossing_entries(), (std::vector<std::uint32_t>{0, 2}));
+    // One block holds every entry: nothing crosses.
+    t.rebuild({pair(0, 3), pair(2, 3), pair(2, 4)}, 5, 8);
+    EXPECT_EQ(t.crossing_offsets(), (std::vector<std::uint32_t>{0, 0}));
+    EXPECT_TRUE(t.crossing_entries().empty());
 }
 
 TEST(ContactTable, LoOffsetsDelimitEachParticlesEntriesAsLo) {
     ContactTable t;
-    t.rebuild({pair(0, 1), pair(0, 3), pair(2, 3)}, 4);
+    t.rebuild({pair(0, 1), pair(0, 3), pair(2, 3)}, 4, 4);
     // Particle 0 is lo of entries 0 and 1, particle 1 of none, 2 of entry 2, 3 of none.
     EXPECT_EQ(t.lo_offsets(), (std::vector<std::uint32_t>{0, 2, 2, 3, 3}));
 }
