@@ -22,9 +22,11 @@ namespace {
 /// (2048-entry chunks left one thread 15 % more work at N_tot = 20,000).
 constexpr std::size_t chunk_particles = 256;
 
-/// Particles per block of the kick–drift loops and the force sums (a few kB of each array:
-/// in L1).
-constexpr std::size_t particle_block = 512;
+/// Particles per block of the kick–drift loops and the force sums. Larger blocks have fewer
+/// entries reaching in from an earlier block (N_tot = 1e5: sums 1.64 s per 1000 steps with
+/// 512, 1.47 s with 2048); 2048 is also SimulationConfig::particles_per_thread, so every
+/// thread gets a block.
+constexpr std::size_t particle_block = 2048;
 
 /// Where sum_block reads: the table's entry lists and the contact phase's per-entry
 /// outputs, 3-vectors as flat doubles.
