@@ -70,9 +70,9 @@ struct InstructionSet {
 };
 InstructionSet instruction_set();
 
-/// Entries [begin, end) of `states`, vectorised in blocks (see above). Slots hold the
-/// force acting from the next opening kick: zero for a contact broken now (its continuation
-/// force acts through its event).
+/// Entries [begin, end) of `states`, vectorised in blocks (see above). The outputs hold
+/// the force acting from the next opening kick: zero for a contact broken now (its
+/// continuation force acts through its event).
 void evaluate_contacts(const ContactModel& model, ContactArrays& states, std::size_t begin,
                        std::size_t end, const ContactPhaseInput& in, const ContactPhaseOutput& out);
 
