@@ -82,6 +82,10 @@ void sum_block(const SumInput& g, std::size_t b, std::size_t p0, std::size_t p1,
     }
 }
 
+/// An array of 3-vectors as its 3N doubles (Vec3 is three packed doubles); nullptr if empty.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat doubles");
+double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
+
 /// The half kick u += c a of particles [p0, p1), 3-vectors as flat doubles.
 void kick_block(double* u, const double* a, double c, std::size_t p0, std::size_t p1) {
 #pragma omp simd
@@ -293,13 +297,13 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
                          lo_offsets.data(),
                          table_.crossing_offsets().data(),
                          table_.crossing_entries().data(),
-                         entry_force_.data()->data(),
-                         frictionless ? nullptr : entry_torque_lo_.data()->data(),
-                         frictionless ? nullptr : entry_torque_hi_.data()->data()};
-        double* const f = particles_.force.data()->data();
-        double* const m = particles_.torque.data()->data();
-        double* const v = particles_.velocity.data()->data();
-        double* const w = particles_.angular_velocity.data()->data();
+                         flat(entry_force_),
+                         frictionless ? nullptr : flat(entry_torque_lo_),
+                         frictionless ? nullptr : flat(entry_torque_hi_)};
+        double* const f = flat(particles_.force);
+        double* const m = flat(particles_.torque);
+        double* const v = flat(particles_.velocity);
+        double* const w = flat(particles_.angular_velocity);
         const std::size_t n_blocks = (n_particles + particle_block - 1) / particle_block;
 #pragma omp for schedule(static)
         for (std::size_t b = 0; b < n_blocks; ++b) {
@@ -389,13 +393,12 @@ void Simulation::step() {
 
     // Plain loops over the 3N doubles of each Vec3 array, in blocks of particles, so the
     // kick and drift vectorise; every component gets the operations Vec3 arithmetic gave it.
-    static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat doubles");
-    double* const x = particles_.position.data()->data();
-    double* const v = particles_.velocity.data()->data();
-    double* const w = particles_.angular_velocity.data()->data();
-    const double* const f = particles_.force.data()->data();
-    const double* const m = particles_.torque.data()->data();
-    const double* const x0 = position_at_rebuild_.data()->data();
+    double* const x = flat(particles_.position);
+    double* const v = flat(particles_.velocity);
+    double* const w = flat(particles_.angular_velocity);
+    const double* const f = flat(particles_.force);
+    const double* const m = flat(particles_.torque);
+    const double* const x0 = flat(position_at_rebuild_);
     const std::size_t n_blocks = (n + particle_block - 1) / particle_block;
 #pragma omp parallel for schedule(static) num_threads(threads_) \
     reduction(max : max_move2) reduction(min : first_bad)
