@@ -502,13 +502,12 @@ std::vector<ConfigProblem> CampaignConfig::problems() const {
         }
         if (m.own_aggregates) {
             const std::int64_t sum = m.target.n + m.projectile.n;
+            const std::string split =
+                std::to_string(m.target.n) + " + " + std::to_string(m.projectile.n);
             if (m.target.n < 1 || m.projectile.n < 1) {
-                add(at + "/aggregates", std::to_string(m.target.n) + " + " +
-                                            std::to_string(m.projectile.n),
-                    "each side needs at least one monomer");
+                add(at + "/aggregates", split, "each side needs at least one monomer");
             } else if (sum != n_tot) {
-                add(at + "/aggregates", std::to_string(m.target.n) + " + " +
-                                            std::to_string(m.projectile.n),
+                add(at + "/aggregates", split,
                     "N_tar + N_pro = " + std::to_string(sum) + " must equal the campaign's n_tot = " +
                         std::to_string(n_tot) +
                         ": every collision of a campaign has the same N_tot (its fragment "

@@ -106,8 +106,6 @@ std::int64_t crossings(const std::vector<double>& per_realization) {
     return k;
 }
 
-}  // namespace
-
 /// "v_fra 41.0 ± 1.2 m/s" of model m; no "±" with one realization (no error estimate).
 std::string v_fra_text(const Reduction& r, std::size_t m) {
     std::string out = "v_fra " + printf_text("%.4g", r.tables.v_fra_m_s[m]);
@@ -175,19 +173,23 @@ std::string mass_ratio_report(const Reduction& r) {
     for (const MassRatioFamily& family : r.mass_ratio_families) {
         for (std::size_t i = 0; i < family.models.size(); ++i) {
             const std::size_t m = family.models[i];
-            const bool sized = family.n_tar[i] > 0 && family.n_pro[i] > 0;
-            const double q = static_cast<double>(family.n_pro[i]) /
-                             static_cast<double>(family.n_tar[i]);
-            out += "  " + r.model_names[m] + ": " +
-                   (sized ? "N_tar " + std::to_string(family.n_tar[i]) + ", N_pro " +
-                                std::to_string(family.n_pro[i]) + ", N_pro/N_tar " +
-                                printf_text("%.3g", q)
-                          : sides_text(family.sides[i])) +
-                   ", " + v_fra_text(r, m) + "\n";
+            std::string sides;
+            if (family.n_tar[i] > 0 && family.n_pro[i] > 0) {
+                const double q = static_cast<double>(family.n_pro[i]) /
+                                 static_cast<double>(family.n_tar[i]);
+                sides = "N_tar " + std::to_string(family.n_tar[i]) + ", N_pro " +
+                        std::to_string(family.n_pro[i]) + ", N_pro/N_tar " +
+                        printf_text("%.3g", q);
+            } else {
+                sides = sides_text(family.sides[i]);  // a side from a file: no size in /config
+            }
+            out += "  " + r.model_names[m] + ": " + sides + ", " + v_fra_text(r, m) + "\n";
         }
     }
     return out;
 }
+
+}  // namespace
 
 std::string format_table(const Reduction& r, std::string_view title) {
     const std::size_t n_models = r.n_models();
