@@ -88,13 +88,23 @@ template <bool Frictional, bool Damped>
     const double contact_distance2 = contact_distance * contact_distance;
     const double min_delta = -jkr.critical_compression;  // breaking below it [m]
 
-    // Gathered kinematics (lo minus hi), as PairMotion holds them.
-    alignas(64) double sx[block_size], sy[block_size], sz[block_size];  // [m]
-    alignas(64) double vx[block_size], vy[block_size], vz[block_size];  // [m s^-1]
-    alignas(64) double wx[block_size], wy[block_size], wz[block_size];  // [rad s^-1]
-    alignas(64) double wix[block_size], wiy[block_size], wiz[block_size];  // ω_lo
-    alignas(64) double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_hi
-    alignas(64) Mask was_in[block_size];
+    // Gathered kinematics (lo minus hi), as PairMotion holds them. One object, so the
+    // scalar gather loop addresses every array from one base (as separate arrays, each
+    // base address took a register, and most were spilled and reloaded per store).
+    struct alignas(64) Gathered {
+        double sx[block_size], sy[block_size], sz[block_size];     // [m]
+        double vx[block_size], vy[block_size], vz[block_size];     // [m s^-1]
+        double wx[block_size], wy[block_size], wz[block_size];     // [rad s^-1]
+        double wix[block_size], wiy[block_size], wiz[block_size];  // ω_lo
+        double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_hi
+        Mask was_in[block_size];
+    } gathered;
+    auto &sx = gathered.sx, &sy = gathered.sy, &sz = gathered.sz;
+    auto &vx = gathered.vx, &vy = gathered.vy, &vz = gathered.vz;
+    auto &wx = gathered.wx, &wy = gathered.wy, &wz = gathered.wz;
+    auto &wix = gathered.wix, &wiy = gathered.wiy, &wiz = gathered.wiz;
+    auto &wjx = gathered.wjx, &wjy = gathered.wjy, &wjz = gathered.wjz;
+    auto& was_in = gathered.was_in;
     for (int l = 0; l < n; ++l) {
         const std::size_t e = b + static_cast<std::size_t>(l);
         const std::uint32_t i = in.lo[e];
@@ -125,11 +135,18 @@ template <bool Frictional, bool Damped>
             wjx[l] = oj.x();
             wjy[l] = oj.y();
             wjz[l] = oj.z();
-            wx[l] = oi.x() - oj.x();
-            wy[l] = oi.y() - oj.y();
-            wz[l] = oi.z() - oj.z();
         }
-        was_in[l] = st.in_contact[e] != 0 ? 1.0 : 0.0;
+    }
+    const std::uint8_t* in_contact = st.in_contact.data() + b;
+#pragma omp simd
+    for (int l = 0; l < n; ++l) was_in[l] = in_contact[l] != 0 ? 1.0 : 0.0;
+    if constexpr (Frictional) {
+#pragma omp simd
+        for (int l = 0; l < n; ++l) {
+            wx[l] = wix[l] - wjx[l];
+            wy[l] = wiy[l] - wjy[l];
+            wz[l] = wiz[l] - wjz[l];
+        }
     }
 
     // Pointers, turned by Δt ω when the contact is live (cayley_rotate, then unit_again).
@@ -372,13 +389,15 @@ template <bool Frictional, bool Damped>
     // Finite forces and torques of the fast lanes: x − x is 0 for a finite x and NaN for an
     // infinity or a NaN, so one subtraction tests all nine components' sum.
     alignas(64) Mask finite_lane[block_size];
-#pragma omp simd
+    Mask any_slow_or_bad = 0.0;  // whether the lane loop at the end has work beyond the ledger
+#pragma omp simd reduction(max : any_slow_or_bad)
     for (int l = 0; l < n; ++l) {
         double t = (fx[l] + fy[l]) + fz[l];
         if constexpr (Frictional) {
             t += ((tlx[l] + tly[l]) + tlz[l]) + ((thx[l] + thy[l]) + thz[l]);
         }
         finite_lane[l] = t - t == 0.0 ? 1.0 : 0.0;
+        any_slow_or_bad = std::max(any_slow_or_bad, std::max(slow[l], 1.0 - finite_lane[l]));
     }
 
     // Every lane's outputs as the fast path computed them (zero for a slow lane; evaluate()
@@ -398,8 +417,17 @@ template <bool Frictional, bool Damped>
         store(out.torque_hi + b, thx, thy, thz);
     }
 
-    // Slow lanes through evaluate(), and the ledger and the checks, in entry order.
+    // Slow lanes through evaluate(), and the ledger and the checks, in entry order; most
+    // blocks have neither a slow lane nor a bad one, and only the ledger to add.
     ContactTally& tally = *out.tally;
+    if (any_slow_or_bad == 0.0) {
+        if constexpr (Damped) {
+            for (int l = 0; l < n; ++l) {
+                if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
+            }
+        }
+        return;
+    }
     for (int l = 0; l < n; ++l) {
         const std::size_t e = b + static_cast<std::size_t>(l);
         if (slow[l] != 0) {
