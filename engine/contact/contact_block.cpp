@@ -93,7 +93,7 @@ template <bool Frictional, bool Damped>
     // base address took a register, and most were spilled and reloaded per store).
     struct alignas(64) Gathered {
         double sx[block_size], sy[block_size], sz[block_size];     // [m]
-        double vx[block_size], vy[block_size], vz[block_size];     // [m s^-1]
+        double vx[block_size], vy[block_size], vz[block_size];     // [m s^-1], if Damped
         double wx[block_size], wy[block_size], wz[block_size];     // [rad s^-1]
         double wix[block_size], wiy[block_size], wiz[block_size];  // ω_lo
         double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_hi
@@ -111,20 +111,22 @@ template <bool Frictional, bool Damped>
         const std::uint32_t j = in.hi[e];
         const Vec3& xi = in.position[i];
         const Vec3& xj = in.position[j];
-        const Vec3& vi = in.velocity[i];
-        const Vec3& vj = in.velocity[j];
         sx[l] = xi.x() - xj.x();
         sy[l] = xi.y() - xj.y();
         sz[l] = xi.z() - xj.z();
-        vx[l] = vi.x() - vj.x();
-        vy[l] = vi.y() - vj.y();
-        vz[l] = vi.z() - vj.z();
-        if (in.predict_velocity) {
-            const Vec3& fi = in.force_old[i];
-            const Vec3& fj = in.force_old[j];
-            vx[l] += in.h_over_m * (fi.x() - fj.x());
-            vy[l] += in.h_over_m * (fi.y() - fj.y());
-            vz[l] += in.h_over_m * (fi.z() - fj.z());
+        if constexpr (Damped) {  // only the drag reads the relative velocity
+            const Vec3& vi = in.velocity[i];
+            const Vec3& vj = in.velocity[j];
+            vx[l] = vi.x() - vj.x();
+            vy[l] = vi.y() - vj.y();
+            vz[l] = vi.z() - vj.z();
+            if (in.predict_velocity) {
+                const Vec3& fi = in.force_old[i];
+                const Vec3& fj = in.force_old[j];
+                vx[l] += in.h_over_m * (fi.x() - fj.x());
+                vy[l] += in.h_over_m * (fi.y() - fj.y());
+                vz[l] += in.h_over_m * (fi.z() - fj.z());
+            }
         }
         if constexpr (Frictional) {
             const Vec3& oi = in.angular_velocity[i];
@@ -436,7 +438,8 @@ template <bool Frictional, bool Damped>
                 s.pointer_lo = Vec3(nix[l], niy[l], niz[l]);
                 s.pointer_hi = Vec3(njx[l], njy[l], njz[l]);
             }
-            PairMotion motion{Vec3(sx[l], sy[l], sz[l]), Vec3(vx[l], vy[l], vz[l]), Vec3::Zero()};
+            PairMotion motion{Vec3(sx[l], sy[l], sz[l]), Vec3::Zero(), Vec3::Zero()};
+            if constexpr (Damped) motion.velocity = Vec3(vx[l], vy[l], vz[l]);
             if constexpr (Frictional) motion.angular_velocity = Vec3(wx[l], wy[l], wz[l]);
             write_entry(out, e, evaluate_and_book(m, st, e, s, motion, dt, out), Frictional);
         } else {
@@ -462,7 +465,7 @@ template <bool Frictional, bool Damped>
     for (std::size_t e = b; e < stop; ++e) {
         const std::uint32_t j = in.hi[e];
         __builtin_prefetch(in.position[j].data());
-        __builtin_prefetch(in.velocity[j].data());
+        if constexpr (Damped) __builtin_prefetch(in.velocity[j].data());
         if constexpr (Frictional) __builtin_prefetch(in.angular_velocity[j].data());
         if constexpr (Damped) __builtin_prefetch(in.force_old[j].data());
     }
