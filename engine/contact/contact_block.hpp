@@ -39,7 +39,7 @@ struct ContactEvent {
 /// What the contact phase reads: per particle (storage order) and per entry (lo, hi).
 struct ContactPhaseInput {
     const Vec3* position;          ///< x [m]
-    const Vec3* velocity;          ///< v at the half step [m s^-1]
+    const Vec3* velocity;          ///< v at the half step [m s^-1]; only the drag reads it
     const Vec3* angular_velocity;  ///< ω at the half step [rad s^-1]; unused if frictionless
     const Vec3* force_old;         ///< F(t), for the drag's predicted velocity [N]
     const std::uint32_t* lo;       ///< lo particle of each entry
