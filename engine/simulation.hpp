@@ -107,7 +107,8 @@ public:
 
 private:
     void rebuild_neighbors();
-    /// Forces and torques of every contact, stored per entry, then each particle's sum; with kick = true also the closing half kick. dt = 0 for the initial evaluation.
+    /// Forces and torques of every contact, stored per entry, then each particle's sum; with
+    /// kick = true also the closing half kick. dt = 0 for the initial evaluation.
     void compute_forces(double dt, bool rotate_pointers, bool kick);
     /// Normal impulse returning an event's overshoot energy to the pair (i, j) (storage
     /// indices); see SimulationConfig::restore_event_overshoot.

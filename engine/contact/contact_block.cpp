@@ -422,11 +422,14 @@ template <bool Frictional, bool Damped>
     // Slow lanes through evaluate(), and the ledger and the checks, in entry order; most
     // blocks have neither a slow lane nor a bad one, and only the ledger to add.
     ContactTally& tally = *out.tally;
+    auto book_viscous = [&](int l) {  // E_dis,v of a fast lane
+        if constexpr (Damped) {
+            if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
+        }
+    };
     if (any_slow_or_bad == 0.0) {
         if constexpr (Damped) {
-            for (int l = 0; l < n; ++l) {
-                if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
-            }
+            for (int l = 0; l < n; ++l) book_viscous(l);
         }
         return;
     }
@@ -443,9 +446,7 @@ template <bool Frictional, bool Damped>
             if constexpr (Frictional) motion.angular_velocity = Vec3(wx[l], wy[l], wz[l]);
             write_entry(out, e, evaluate_and_book(m, st, e, s, motion, dt, out), Frictional);
         } else {
-            if constexpr (Damped) {
-                if (live[l] != 0) tally.dissipated[EnergyChannel::Viscous] += viscous[l];
-            }
+            book_viscous(l);
             if (*out.bad_entry < 0 && finite_lane[l] == 0.0) {
                 *out.bad_entry = static_cast<std::int64_t>(e);
             }
@@ -465,9 +466,11 @@ template <bool Frictional, bool Damped>
     for (std::size_t e = b; e < stop; ++e) {
         const std::uint32_t j = in.hi[e];
         __builtin_prefetch(in.position[j].data());
-        if constexpr (Damped) __builtin_prefetch(in.velocity[j].data());
         if constexpr (Frictional) __builtin_prefetch(in.angular_velocity[j].data());
-        if constexpr (Damped) __builtin_prefetch(in.force_old[j].data());
+        if constexpr (Damped) {  // what the drag reads
+            __builtin_prefetch(in.velocity[j].data());
+            __builtin_prefetch(in.force_old[j].data());
+        }
     }
 }
 
