@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -269,10 +270,13 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     double t_contacts_done = t_start;
     const ContactPhaseInput input{x.data(), v.data(), w.data(), f_old.data(), lo.data(), hi.data(),
                                   dt, rotate_pointers, predict_velocity, h_over_m};
+    chunk_queue_.reset(n_chunks, threads_);
 #pragma omp parallel num_threads(threads_)
     {
-#pragma omp for schedule(static)
-        for (std::size_t c = 0; c < n_chunks; ++c) {
+        // Each chunk writes only its own entries and its own tally, events and bad entry, so
+        // which thread takes it changes nothing.
+        while (const std::optional<std::size_t> next = chunk_queue_.take(omp_get_thread_num())) {
+            const std::size_t c = *next;
             ContactTally tally;
             std::int64_t bad = -1;
             std::vector<ContactEvent>& events = chunk_events_[c];
@@ -287,7 +291,8 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
             chunk_bad_entry_[c] = bad;
         }
 
-        // After the loop's barrier: every thread has finished its contacts.
+#pragma omp barrier
+        // Every thread has finished its contacts.
 #pragma omp master
         t_contacts_done = omp_get_wtime();
         // Sum each particle's entries in entry order, then kick, block by block of

@@ -15,6 +15,7 @@
 #include "engine/contact/contact_table.hpp"
 #include "engine/contact/material.hpp"
 #include "engine/contact/model.hpp"
+#include "engine/core/chunk_queue.hpp"
 #include "engine/core/particles.hpp"
 #include "engine/energy_ledger.hpp"
 #include "engine/neighbor/cell_grid.hpp"
@@ -135,6 +136,7 @@ private:
     std::vector<ContactTally> chunk_tally_;
     std::vector<std::int64_t> chunk_bad_entry_;
     std::vector<std::vector<ContactEvent>> chunk_events_;
+    ChunkQueue chunk_queue_;  ///< hands the contact chunks to the threads
 
     ContactTally accumulated_;
     StepTimes times_;
