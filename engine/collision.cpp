@@ -21,18 +21,35 @@ constexpr std::int64_t touch_check_every = 50;
 /// The fragment history is sampled this many times per planned run length.
 constexpr double samples_per_run = 100.0;
 
+/// Calls f(id_a, id_b) for each live contact, in table order. Read from the table in place:
+/// Simulation::live_contacts() sorts a copy, which these checks (every 50 steps until the
+/// first touch) do not need.
+template <class F>
+void for_each_live_contact(const Simulation& sim, F&& f) {
+    const ContactTable& table = sim.contacts();
+    const std::vector<std::uint8_t>& in_contact = table.states().in_contact;
+    const std::vector<ParticleId>& id = sim.particles().id;
+    for (std::size_t e = 0; e < table.size(); ++e) {
+        if (in_contact[e] != 0) f(id[table.lo_index()[e]], id[table.hi_index()[e]]);
+    }
+}
+
+/// The live contacts as id pairs, for find_fragments (whose result does not depend on the
+/// pairs' order or orientation).
 std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs(const Simulation& sim) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    for (const PairKey& k : sim.live_contacts()) pairs.emplace_back(k.lo, k.hi);
+    pairs.reserve(sim.live_contact_count());
+    for_each_live_contact(sim, [&](ParticleId a, ParticleId b) { pairs.emplace_back(a, b); });
     return pairs;
 }
 
 bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
     // Ids are the set-up order: target 0 … N_tar−1, then projectile.
-    for (const PairKey& k : sim.live_contacts()) {
-        if (k.lo < n_tar && k.hi >= n_tar) return true;
-    }
-    return false;
+    bool touch = false;
+    for_each_live_contact(sim, [&](ParticleId a, ParticleId b) {
+        touch = touch || (a < n_tar) != (b < n_tar);
+    });
+    return touch;
 }
 
 struct Sample {

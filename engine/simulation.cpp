@@ -11,6 +11,7 @@
 #include "engine/contact/contact_block.hpp"
 #include "engine/core/check.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/headroom.hpp"
 
 namespace dem {
 namespace {
@@ -238,9 +239,9 @@ void Simulation::rebuild_neighbors() {
     grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
                      candidates_);
     table_.rebuild(candidates_, particles_.size(), particle_block);
-    entry_force_.resize(table_.size());
-    entry_torque_lo_.resize(model_.is_frictionless() ? 0 : table_.size());
-    entry_torque_hi_.resize(model_.is_frictionless() ? 0 : table_.size());
+    resize_with_headroom(entry_force_, table_.size());
+    resize_with_headroom(entry_torque_lo_, model_.is_frictionless() ? 0 : table_.size());
+    resize_with_headroom(entry_torque_hi_, model_.is_frictionless() ? 0 : table_.size());
     const std::size_t n_chunks = (particles_.size() + chunk_particles - 1) / chunk_particles;
     chunk_tally_.resize(n_chunks);
     chunk_bad_entry_.resize(n_chunks);

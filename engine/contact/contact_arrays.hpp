@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/contact/state.hpp"
+#include "engine/core/headroom.hpp"
 
 namespace dem {
 
@@ -26,10 +27,11 @@ struct ContactArrays {
 
     std::size_t size() const { return in_contact.size(); }
 
-    /// Resizes every field to n entries; new entries hold the default ContactState.
+    /// Resizes every field to n entries (with headroom: engine/core/headroom.hpp); new
+    /// entries hold the default ContactState.
     void resize(std::size_t n) {
-        for (std::vector<double>* f : doubles()) f->resize(n, 0.0);
-        in_contact.resize(n, 0);
+        for (std::vector<double>* f : doubles()) resize_with_headroom(*f, n);
+        resize_with_headroom(in_contact, n);
     }
 
     ContactState get(std::size_t e) const {

@@ -4,16 +4,17 @@
 #include <string>
 
 #include "engine/core/check.hpp"
+#include "engine/core/headroom.hpp"
 
 namespace dem {
 
 void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
                            std::size_t block_particles) {
     const std::size_t n_new = candidates.size();
-    new_keys_.resize(n_new);
+    resize_with_headroom(new_keys_, n_new);
     new_states_.resize(n_new);
-    lo_index_.resize(n_new);
-    hi_index_.resize(n_new);
+    resize_with_headroom(lo_index_, n_new);
+    resize_with_headroom(hi_index_, n_new);
 
     std::size_t old = 0;
     for (std::size_t k = 0; k < n_new; ++k) {
@@ -59,7 +60,7 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
         if (crosses(e)) ++crossing_offsets_[hi_index_[e] / block_particles + 1];
     }
     for (std::size_t b = 0; b < n_blocks; ++b) crossing_offsets_[b + 1] += crossing_offsets_[b];
-    crossing_entries_.resize(crossing_offsets_[n_blocks]);
+    resize_with_headroom(crossing_entries_, crossing_offsets_[n_blocks]);
     std::vector<std::uint32_t>& fill = new_fill_;
     fill.assign(crossing_offsets_.begin(), crossing_offsets_.end() - 1);
     for (std::size_t e = 0; e < n_new; ++e) {

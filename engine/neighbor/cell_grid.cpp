@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "engine/core/check.hpp"
+#include "engine/core/headroom.hpp"
 
 namespace dem {
 namespace {
@@ -277,7 +278,7 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<P
         end += run_begin_[lo_id];
         run_begin_[lo_id] = end;
     }
-    out.resize(total);
+    resize_with_headroom(out, total);
     for (const auto& pairs : per_thread_) {
         for (const Candidate& c : pairs) out[--run_begin_[c.key.lo]] = c;
     }
