@@ -1,8 +1,10 @@
-// `dustdem bench [--n-tot N] [--steps K] [--model NAME] [--threads T]` (design.md §2, §6):
+// `dustdem bench [--n-tot N] [--steps K] [--model NAME] [--threads T] [--v-col V]
+// [--b-off2 B2]` (design.md §2, §6):
 // time the engine's step loop on a real BPCA collision.
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <exception>
 #include <iostream>
@@ -12,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "campaign/engine_settings.hpp"
+#include "campaign/json_reader.hpp"
 #include "cli/args.hpp"
 #include "io/result_json.hpp"
 #include "engine/collision.hpp"
@@ -25,24 +29,26 @@ namespace dem::campaign {
 namespace {
 
 constexpr std::uint64_t bench_seed = 1;     ///< realization 0 of seed 1
-constexpr double bench_v_col = 10.0;        ///< [m s^-1]
-constexpr double bench_b_off2 = 0.0;        ///< head-on [1]
+constexpr double default_v_col = 10.0;      ///< [m s^-1]
+constexpr double default_b_off2 = 0.0;      ///< head-on [1]
 constexpr std::int64_t contact_check_every = 50;  ///< steps between first-contact checks [1]
 /// The approach covers the initial gap of 0.5 r1 = 50 nm at 10 m/s in ~5 ns, i.e. a few
-/// hundred steps of 19 ps; far more than that means something is wrong [1].
-constexpr std::int64_t max_approach_steps = 200'000;
+/// hundred steps of 19 ps (at 0.01 m/s, 260,000); far more than that means something is
+/// wrong [1].
+constexpr std::int64_t max_approach_steps = 2'000'000;
 constexpr std::int64_t max_threads = 1024;
 constexpr double progress_every_s = 10.0;  ///< [s]
 
 const CommandSpec& bench_spec() {
     static const CommandSpec spec{
         "dustdem bench",
-        "[--n-tot N] [--steps K] [--model NAME] [--threads T]",
+        "[--n-tot N] [--steps K] [--model NAME] [--threads T] [--v-col V] [--b-off2 B2]",
         "Times the engine on a real collision: the two BPCA aggregates of realization 0 of\n"
-        "seed 1 (N/2 ice monomers each), set up head-on (B_off^2 = 0) at v_col = 10 m/s, are\n"
-        "stepped until the first target-projectile contact (checked every 50 steps); then K\n"
-        "steps of the step loop alone are timed with a steady clock (set-up, the approach and\n"
-        "the contact counting are not timed). Prints JSON {model, n_tot, steps, threads,\n"
+        "seed 1 (N/2 ice monomers each), set up at v_col = V (default 10 m/s) and B_off^2 =\n"
+        "B2 (default 0, head-on), are stepped until the first target-projectile contact\n"
+        "(checked every 50 steps); then K steps of the step loop alone are timed with a\n"
+        "steady clock (set-up, the approach and the contact counting are not timed). Prints\n"
+        "JSON {model, n_tot, v_col_m_s, b_off2, steps, threads,\n"
         "contacts_mean, candidates_mean, particle_steps_per_s, ns_per_contact_step, wall_s,\n"
         "phase_s, instruction_set}: contacts_mean is the mean number of live contacts after\n"
         "each timed step, candidates_mean that of neighbour-list pairs (every one is\n"
@@ -55,13 +61,16 @@ const CommandSpec& bench_spec() {
         "was compiled for (built_for: the portable x86-64 baseline, or the build machine with\n"
         "-DDUSTDEM_NATIVE=ON) and which compilation of the vectorised contact loops this CPU\n"
         "runs (contact_kernel: x86-64-v4 = AVX-512, x86-64-v3 = AVX2; all give bitwise the\n"
-        "same results).",
+        "same results). Faster collisions rebuild the neighbour list more often (every ~10\n"
+        "steps at 100 m/s, against ~140 at 10 m/s) and clamp more springs: --v-col times that.",
         {},
         {
             {"n-tot", "N", "total monomers, even, >= 2 (default 20000)"},
             {"steps", "K", "timed steps, 1 .. 1000000000 (default 2000)"},
             {"model", "NAME", "contact model (default frictional_tvis0): " + model_preset_names()},
             {"threads", "T", "OpenMP threads, 0 .. 1024 (default 0 = OpenMP default)"},
+            {"v-col", "V", "collision velocity [m/s], > 0 and <= sqrt(E/rho) = 2646 (default 10)"},
+            {"b-off2", "B2", "squared impact parameter (b_off/b_max)^2 [1], in [0, 1] (default 0)"},
         }};
     return spec;
 }
@@ -93,6 +102,21 @@ int bench_main(std::span<char*> args) {
                 "it must be an integer in [0, " + std::to_string(max_threads) +
                     "] (0 = OpenMP default)");
     });
+    double v_col = default_v_col;
+    double b_off2 = default_b_off2;
+    problems.collect([&] {
+        v_col = parsed->number("v-col").value_or(v_col);
+        const double v_max = max_v_col_m_s(SimulationConfig{}.material);
+        require(std::isfinite(v_col) && v_col > 0.0 && v_col <= v_max, "v-col",
+                parsed->text("v-col").value_or(""),
+                "v_col must be > 0 and <= " + json_number_text(v_max) +
+                    " m/s, the sound speed sqrt(E/rho) of ice");
+    });
+    problems.collect([&] {
+        b_off2 = parsed->number("b-off2").value_or(b_off2);
+        require(std::isfinite(b_off2) && b_off2 >= 0.0 && b_off2 <= 1.0, "b-off2",
+                parsed->text("b-off2").value_or(""), "B_off^2 must lie in [0, 1]");
+    });
     model = parsed->text("model").value_or(model);
     const ModelPreset* preset = find_model_preset(model);
     problems.collect([&] {
@@ -110,8 +134,8 @@ int bench_main(std::span<char*> args) {
     const RealizationAggregates aggregates =
         realization_aggregates(n_tar, n_pro, bench_seed, 0, constants);
     CollisionParams params;
-    params.v_col = bench_v_col;
-    params.b_off2 = bench_b_off2;
+    params.v_col = v_col;
+    params.b_off2 = b_off2;
     params.target_rotation = aggregates.rotations.target;
     params.projectile_rotation = aggregates.rotations.projectile;
     CollisionSetup setup = setup_collision(aggregates.target, aggregates.projectile, constants,
@@ -167,6 +191,8 @@ int bench_main(std::span<char*> args) {
     nlohmann::ordered_json j;
     j["model"] = model;
     j["n_tot"] = n_tot;
+    j["v_col_m_s"] = v_col;
+    j["b_off2"] = b_off2;
     j["steps"] = steps;
     j["threads"] = sim.threads();
     j["contacts_mean"] = contacts_mean;

@@ -56,12 +56,27 @@ TEST_F(Bench, PhaseTimesSplitTheTimedSteps) {
     EXPECT_GT(j["phase_s"]["contacts"].get<double>(), 0.0);
 }
 
+TEST_F(Bench, TimesTheCollisionAtTheGivenVelocityAndImpactParameter) {
+    const auto r = dustdem("bench --n-tot 200 --steps 30 --threads 1 --v-col 40 --b-off2 0.5");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::ordered_json::parse(r.out);
+    EXPECT_EQ(j["v_col_m_s"].get<double>(), 40.0);
+    EXPECT_EQ(j["b_off2"].get<double>(), 0.5);
+    const auto defaults = nlohmann::ordered_json::parse(
+        dustdem("bench --n-tot 200 --steps 30 --threads 1").out);
+    EXPECT_EQ(defaults["v_col_m_s"].get<double>(), 10.0);
+    EXPECT_EQ(defaults["b_off2"].get<double>(), 0.0);
+}
+
 TEST_F(Bench, BadFlagsAreExit2) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"--steps 0", "--steps = 0"},
         {"--n-tot 7", "--n-tot = 7"},
         {"--model nope", "--model = nope"},
         {"--threads 2000", "--threads = 2000"},
+        {"--v-col 0", "--v-col = 0"},
+        {"--v-col 3000", "--v-col = 3000"},
+        {"--b-off2 1.5", "--b-off2 = 1.5"},
     };
     for (const auto& [args, message] : cases) {
         const auto r = dustdem("bench " + args);
