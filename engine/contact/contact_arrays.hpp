@@ -60,12 +60,23 @@ struct ContactArrays {
         in_contact[e] = s.in_contact ? 1 : 0;
     }
 
-    /// Entry `from` of `other` into entry `to` of this.
-    void copy_entry(std::size_t to, const ContactArrays& other, std::size_t from) {
+    /// Marks an entry of gather()'s `from` that continues no old entry.
+    static constexpr std::uint32_t no_entry = 0xffffffffU;
+
+    /// Every entry k < size() of this becomes entry from[k] of `old`, or the default
+    /// ContactState where from[k] is no_entry. One loop per field.
+    void gather(const ContactArrays& old, const std::uint32_t* from) {
+        const std::size_t n = size();
         const auto mine = doubles();
-        const auto theirs = other.doubles();
-        for (std::size_t f = 0; f < mine.size(); ++f) (*mine[f])[to] = (*theirs[f])[from];
-        in_contact[to] = other.in_contact[from];
+        const auto theirs = old.doubles();
+        for (std::size_t f = 0; f < mine.size(); ++f) {
+            double* to = mine[f]->data();
+            const double* src = theirs[f]->data();
+            for (std::size_t k = 0; k < n; ++k) to[k] = from[k] != no_entry ? src[from[k]] : 0.0;
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+            in_contact[k] = from[k] != no_entry ? old.in_contact[from[k]] : std::uint8_t{0};
+        }
     }
 
     void swap(ContactArrays& other) noexcept {

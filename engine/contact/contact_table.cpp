@@ -12,10 +12,13 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
                            std::size_t block_particles) {
     const std::size_t n_new = candidates.size();
     resize_with_headroom(new_keys_, n_new);
-    new_states_.resize(n_new);
     resize_with_headroom(lo_index_, n_new);
     resize_with_headroom(hi_index_, n_new);
+    resize_with_headroom(from_old_, n_new);
 
+    // The merge only finds, for each new entry, the old entry it continues; the histories
+    // are then copied field by field (ContactArrays::gather), which runs several times as
+    // fast as copying entry by entry through all twelve fields.
     std::size_t old = 0;
     for (std::size_t k = 0; k < n_new; ++k) {
         const PairKey key = candidates[k].key;
@@ -27,12 +30,9 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
                           "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
             ++old;
         }
-        if (old < keys_.size() && keys_[old] == key) {
-            new_states_.copy_entry(k, states_, old);
-            ++old;
-        } else {
-            new_states_.set(k, ContactState{});
-        }
+        const bool kept = old < keys_.size() && keys_[old] == key;
+        from_old_[k] = kept ? static_cast<std::uint32_t>(old) : ContactArrays::no_entry;
+        old += kept ? 1 : 0;
         new_keys_[k] = key;
         lo_index_[k] = candidates[k].lo_index;
         hi_index_[k] = candidates[k].hi_index;
@@ -43,6 +43,8 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
                       ", " + std::to_string(keys_[old].hi) +
                       "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
     }
+    new_states_.resize(n_new);
+    new_states_.gather(states_, from_old_.data());
     keys_.swap(new_keys_);
     states_.swap(new_states_);
 

@@ -71,6 +71,7 @@ private:
     std::vector<PairKey> new_keys_;
     ContactArrays new_states_;
     std::vector<std::uint32_t> new_fill_;
+    std::vector<std::uint32_t> from_old_;  ///< per new entry: the old entry it continues
 };
 
 }  // namespace dem

@@ -29,6 +29,44 @@ TEST(ContactTable, KeepsStateOfPairsThatStayAndResetsNewOnes) {
     EXPECT_EQ(t.count_in_contact(), 1u);
 }
 
+/// A state whose every field differs from the default and from the others.
+ContactState every_field_set(double base) {
+    ContactState s;
+    s.pointer_lo = Vec3(base + 1, base + 2, base + 3);
+    s.pointer_hi = Vec3(base + 4, base + 5, base + 6);
+    s.normal = Vec3(base + 7, base + 8, base + 9);
+    s.twist = base + 10;
+    s.contact_ratio_sqrt = base + 11;
+    s.in_contact = true;
+    return s;
+}
+
+void expect_same(const ContactState& a, const ContactState& b) {
+    EXPECT_EQ(a.pointer_lo, b.pointer_lo);
+    EXPECT_EQ(a.pointer_hi, b.pointer_hi);
+    EXPECT_EQ(a.normal, b.normal);
+    EXPECT_EQ(a.twist, b.twist);
+    EXPECT_EQ(a.contact_ratio_sqrt, b.contact_ratio_sqrt);
+    EXPECT_EQ(a.in_contact, b.in_contact);
+}
+
+TEST(ContactTable, EveryFieldMovesWithItsPairAndNewPairsStartFromTheDefaultState) {
+    // Three rebuilds, so the second one's scratch arrays (those of the first) hold live
+    // states at the slots where the third puts new pairs.
+    ContactTable t;
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3, 2);
+    for (std::size_t e = 0; e < 3; ++e) t.set_state(e, every_field_set(10.0 * static_cast<double>(e)));
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3, 2);
+    t.set_state(0, every_field_set(100.0));
+    t.set_state(1, ContactState{});  // out of contact: may be dropped
+    t.rebuild({pair(0, 1), pair(1, 2), pair(1, 3), pair(2, 3)}, 4, 2);
+    ASSERT_EQ(t.size(), 4u);
+    expect_same(t.state(0), every_field_set(100.0));
+    expect_same(t.state(1), every_field_set(20.0));
+    expect_same(t.state(2), ContactState{});
+    expect_same(t.state(3), ContactState{});
+}
+
 TEST(ContactTable, DroppingALiveContactIsAnError) {
     ContactTable t;
     t.rebuild({pair(0, 1), pair(2, 3)}, 4, 4);
