@@ -30,6 +30,10 @@ constexpr std::size_t chunk_particles = 256;
 /// thread gets a block.
 constexpr std::size_t particle_block = 2048;
 
+/// The outer neighbour list reaches this many skins beyond the neighbour cutoff, so it
+/// serves the rebuilds until some particle has moved 1.5 skins, about three rebuilds.
+constexpr double outer_extra_skins = 3.0;
+
 /// Where sum_block reads: the table's entry lists and the contact phase's per-entry
 /// outputs, 3-vectors as flat doubles.
 struct SumInput {
@@ -196,6 +200,8 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     const double skin = config.skin * r1;
     neighbor_cutoff_ = 2.0 * r1 + constants_.critical_compression + skin;
     half_skin2_ = 0.25 * skin * skin;
+    outer_cutoff_ = neighbor_cutoff_ + outer_extra_skins * skin;
+    outer_half_margin2_ = 0.25 * (outer_cutoff_ - neighbor_cutoff_) * (outer_cutoff_ - neighbor_cutoff_);
 
     // Store particles in Morton (Z-curve) order of their cells, ties by id: contact partners
     // sit close in memory, and the order is canonical (the same whatever order the particles
@@ -236,8 +242,40 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
 void Simulation::rebuild_neighbors() {
     // Keys are storage-index pairs: contacts of one region of space are then neighbours in
     // the table, which keeps each thread's particles in its own cache.
-    grid_.find_pairs(particles_.position, storage_index_, storage_index_, neighbor_cutoff_, threads_,
-                     candidates_);
+    // Two levels: the cell grid finds the pairs within the outer cutoff, and each rebuild
+    // keeps those of them within the neighbour cutoff. A pair missing from the outer list
+    // was at least outer_cutoff_ apart at its build; it is closer than neighbor_cutoff_ now
+    // only if one of its particles has moved more than half the difference since, so while
+    // none has, the kept pairs are exactly those the grid would find now.
+    const std::size_t n = particles_.size();
+    bool outer_valid = outer_built_;
+    if (outer_valid) {
+        const double* const x = flat(particles_.position);
+        const double* const x0 = flat(position_at_outer_);
+        double max_move2 = 0.0;  // [m²]
+#pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : max_move2)
+        for (std::size_t p = 0; p < n; ++p) {
+            const double dx = x[3 * p] - x0[3 * p];
+            const double dy = x[3 * p + 1] - x0[3 * p + 1];
+            const double dz = x[3 * p + 2] - x0[3 * p + 2];
+            max_move2 = std::max(max_move2, (dx * dx + dy * dy) + dz * dz);
+        }
+        outer_valid = max_move2 <= outer_half_margin2_;
+    }
+    if (!outer_valid) {
+        grid_.find_pairs(particles_.position, storage_index_, storage_index_, outer_cutoff_,
+                         threads_, outer_candidates_);
+        position_at_outer_ = particles_.position;
+        outer_built_ = true;
+    }
+    // The grid's own test: a pair is kept unless its squared distance is >= cutoff².
+    const double cutoff2 = neighbor_cutoff_ * neighbor_cutoff_;  // [m²]
+    candidates_.clear();
+    for (const Candidate& c : outer_candidates_) {
+        if ((particles_.position[c.lo_index] - particles_.position[c.hi_index]).squaredNorm() < cutoff2) {
+            candidates_.push_back(c);
+        }
+    }
     table_.rebuild(candidates_, particles_.size(), particle_block);
     resize_with_headroom(entry_force_, table_.size());
     resize_with_headroom(entry_torque_lo_, model_.is_frictionless() ? 0 : table_.size());

@@ -84,6 +84,32 @@ TEST(Invariance, RebuildingNeighboursEveryStepGivesBitwiseEqualTrajectory) {
                          run(every_step, oblique_several_chunks()), "rebuild");
 }
 
+TEST(Invariance, AfterEveryRebuildTheNeighbourListHoldsExactlyThePairsWithinTheCutoff) {
+    // The list is filtered from an outer list that is rebuilt less often (Simulation::
+    // rebuild_neighbors); at 100 m/s the clusters drift past several outer builds. Checked
+    // against all pairs, by storage index, at the rebuild's positions.
+    const auto config = test::ice_config(true);
+    Simulation sim(config, test::cluster_collision(120, 100.0, 6e-7, ice, 11));
+    const double r1 = ice.input.radius;
+    const double cutoff = 2.0 * r1 + ice.critical_compression + config.skin * r1;  // [m]
+    std::int64_t checked = 0;
+    for (std::int64_t k = 0; k < 3000; ++k) {
+        const std::int64_t before = sim.neighbor_rebuilds();
+        sim.step();
+        if (sim.neighbor_rebuilds() == before) continue;
+        const std::vector<Vec3>& x = sim.particles().position;
+        std::vector<PairKey> expected;
+        for (std::uint32_t i = 0; i < x.size(); ++i) {
+            for (std::uint32_t j = i + 1; j < x.size(); ++j) {
+                if ((x[i] - x[j]).squaredNorm() < cutoff * cutoff) expected.push_back({i, j});
+            }
+        }
+        ASSERT_EQ(sim.contacts().keys(), expected) << "rebuild at step " << k + 1;
+        ++checked;
+    }
+    EXPECT_GE(checked, 30) << "the collision must outrun the skin many times";
+}
+
 TEST(Invariance, OneAndTwoThreadsGiveBitwiseEqualResults) {
     for (const bool friction : {true, false}) {
         auto one = test::ice_config(friction, 6e-12);
