@@ -268,14 +268,18 @@ void Simulation::rebuild_neighbors() {
         position_at_outer_ = particles_.position;
         outer_built_ = true;
     }
-    // The grid's own test: a pair is kept unless its squared distance is >= cutoff².
+    // The grid's own test: a pair is kept unless its squared distance is >= cutoff². Every
+    // pair is written and the count advanced by the test, without a branch (a third or so
+    // are kept, in no pattern a predictor could learn).
     const double cutoff2 = neighbor_cutoff_ * neighbor_cutoff_;  // [m²]
-    candidates_.clear();
+    resize_with_headroom(candidates_, outer_candidates_.size());
+    std::size_t kept = 0;
     for (const Candidate& c : outer_candidates_) {
-        if ((particles_.position[c.lo_index] - particles_.position[c.hi_index]).squaredNorm() < cutoff2) {
-            candidates_.push_back(c);
-        }
+        candidates_[kept] = c;
+        kept += (particles_.position[c.lo_index] - particles_.position[c.hi_index]).squaredNorm() <
+                cutoff2;
     }
+    candidates_.resize(kept);
     table_.rebuild(candidates_, particles_.size(), particle_block);
     resize_with_headroom(entry_force_, table_.size());
     resize_with_headroom(entry_torque_lo_, model_.is_frictionless() ? 0 : table_.size());
