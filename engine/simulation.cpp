@@ -201,7 +201,8 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     neighbor_cutoff_ = 2.0 * r1 + constants_.critical_compression + skin;
     half_skin2_ = 0.25 * skin * skin;
     outer_cutoff_ = neighbor_cutoff_ + outer_extra_skins * skin;
-    outer_half_margin2_ = 0.25 * (outer_cutoff_ - neighbor_cutoff_) * (outer_cutoff_ - neighbor_cutoff_);
+    const double outer_margin = outer_cutoff_ - neighbor_cutoff_;  // [m]
+    outer_half_margin2_ = 0.25 * outer_margin * outer_margin;
 
     // Store particles in Morton (Z-curve) order of their cells, ties by id: contact partners
     // sit close in memory, and the order is canonical (the same whatever order the particles
