@@ -61,8 +61,8 @@ const CommandSpec& bench_spec() {
         "was compiled for (built_for: the portable x86-64 baseline, or the build machine with\n"
         "-DDUSTDEM_NATIVE=ON) and which compilation of the vectorised contact loops this CPU\n"
         "runs (contact_kernel: x86-64-v4 = AVX-512, x86-64-v3 = AVX2; all give bitwise the\n"
-        "same results). Faster collisions rebuild the neighbour list more often (every ~10\n"
-        "steps at 100 m/s, against ~140 at 10 m/s) and clamp more springs: --v-col times that.",
+        "same results). Faster collisions rebuild the neighbour list more often (every ~7\n"
+        "steps at 100 m/s, against ~90 at 10 m/s) and clamp more springs: --v-col times that.",
         {},
         {
             {"n-tot", "N", "total monomers, even, >= 2 (default 20000)"},

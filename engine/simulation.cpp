@@ -30,9 +30,10 @@ constexpr std::size_t chunk_particles = 256;
 /// thread gets a block.
 constexpr std::size_t particle_block = 2048;
 
-/// The outer neighbour list reaches this many skins beyond the neighbour cutoff, so it
-/// serves the rebuilds until some particle has moved 1.5 skins, about three rebuilds.
-constexpr double outer_extra_skins = 3.0;
+/// The outer neighbour list reaches this many skins beyond the neighbour cutoff (0.9 r1 at
+/// the default skin of 0.2 r1), so it serves the rebuilds until some particle has moved 2.25
+/// skins: one grid search per five rebuilds at 100 m/s.
+constexpr double outer_extra_skins = 4.5;
 
 /// Where sum_block reads: the table's entry lists and the contact phase's per-entry
 /// outputs, 3-vectors as flat doubles.

@@ -19,7 +19,7 @@ struct SimulationConfig {
     double time_step_tc = 0.1;            ///< Δt / t_c [1] (physics.md §10.3)
     /// Booking of clamp dissipation: PlasticWork (physics.md §10.9) or ExactDrop.
     ClampDissipation clamp_dissipation = ClampDissipation::PlasticWork;
-    double skin = 0.3;                    ///< neighbour-list skin / r1 [1]
+    double skin = 0.2;                    ///< neighbour-list skin / r1 [1]
     /// Contact events are detected at step ends, past their thresholds (δ = 0, δ = −δ_c). If
     /// true, a normal impulse on the pair hands the potential between the threshold and the
     /// detected δ back to the pair's relative motion, so each event books its physical
