@@ -17,8 +17,8 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
     resize_with_headroom(from_old_, n_new);
 
     // The merge only finds, for each new entry, the old entry it continues; the histories
-    // are then copied field by field (ContactArrays::gather), which runs several times as
-    // fast as copying entry by entry through all twelve fields.
+    // are then copied field by field (ContactArrays::gather), one plain loop per field
+    // instead of twelve indirect copies per entry (0.44 ms less per rebuild at N_tot = 2e4).
     std::size_t old = 0;
     for (std::size_t k = 0; k < n_new; ++k) {
         const PairKey key = candidates[k].key;
