@@ -13,6 +13,7 @@
 #include "campaign/scheduler.hpp"
 #include "campaign/worker.hpp"
 #include "io/store.hpp"
+#include "engine/collision.hpp"
 #include "engine/setup/collision_setup.hpp"
 #include "engine/simulation.hpp"
 
@@ -64,12 +65,7 @@ Calibration calibrate(const CampaignConfig& config, std::int64_t calibration_ste
     // Time the steps after the first target–projectile contact, when the contacts of the
     // collision start to add to the cost (the approach over the 0.5 r1 gap is short).
     const auto n_tar = static_cast<std::uint32_t>(model.target.n);
-    const auto touching = [n_tar](const Simulation& sim) {
-        for (const PairKey& k : sim.live_contacts()) {  // ids: target first, then projectile
-            if (k.lo < n_tar && k.hi >= n_tar) return true;
-        }
-        return false;
-    };
+    const auto touching = [n_tar](const Simulation& sim) { return aggregates_touch(sim, n_tar); };
     constexpr std::int64_t max_approach_steps = 100'000;
     (void)simulation.run_until(touching, 50, max_approach_steps);
     const auto run_start = Clock::now();

@@ -2,7 +2,6 @@
 // [--b-off2 B2]` (design.md §2, §6):
 // time the engine's step loop on a real BPCA collision.
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -145,14 +144,7 @@ int bench_main(std::span<char*> args) {
     state.velocity = std::move(setup.velocities);
     Simulation sim(config, std::move(state));
 
-    // Ids are storage order, target first: an inter-aggregate contact has lo < N_tar <= hi.
-    const auto touched = [n_tar](const Simulation& s) {
-        const std::vector<PairKey> contacts = s.live_contacts();
-        return std::any_of(contacts.begin(), contacts.end(), [n_tar](const PairKey& key) {
-            return static_cast<std::size_t>(key.lo) < n_tar &&
-                   static_cast<std::size_t>(key.hi) >= n_tar;
-        });
-    };
+    const auto touched = [n_tar](const Simulation& s) { return aggregates_touch(s, n_tar); };
     if (!sim.run_until(touched, contact_check_every, max_approach_steps)) {
         throw SimulationError("no target-projectile contact after " +
                               std::to_string(sim.step_count()) + " steps (t = " +

@@ -43,15 +43,6 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> contact_pairs(const Simulat
     return pairs;
 }
 
-bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
-    // Ids are the set-up order: target 0 … N_tar−1, then projectile.
-    bool touch = false;
-    for_each_live_contact(sim, [&](ParticleId a, ParticleId b) {
-        touch = touch || (a < n_tar) != (b < n_tar);
-    });
-    return touch;
-}
-
 struct Sample {
     double time;
     std::size_t n_lar;
@@ -103,6 +94,15 @@ RealizationAggregates realization_aggregates(const AggregateSource& target,
     a.projectile = side(projectile, 3 * realization + 1);
     a.rotations = realization_rotations(derive_seed(seed, 3 * realization + 2));
     return a;
+}
+
+bool aggregates_touch(const Simulation& sim, std::size_t n_tar) {
+    // Ids are the set-up order: target 0 … N_tar−1, then projectile.
+    bool touch = false;
+    for_each_live_contact(sim, [&](ParticleId a, ParticleId b) {
+        touch = touch || (a < n_tar) != (b < n_tar);
+    });
+    return touch;
 }
 
 CollisionResult run_collision(const CollisionConfig& config, const RealizationAggregates& aggregates,

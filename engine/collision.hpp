@@ -30,6 +30,8 @@
 
 namespace dem {
 
+class Simulation;
+
 /// The stop rule of physics.md §10.7.
 struct EndRule {
     double c = 5.0;              ///< C in t0 + C b_max/v_col [1]
@@ -158,6 +160,11 @@ struct CollisionResult {
     /// `t_end`, before its end rule: every other field is unset and the run is no result.
     bool stopped = false;
 };
+
+/// Whether a live contact joins the target (ids 0 … n_tar−1, the set-up order) to the
+/// projectile (ids ≥ n_tar): the first touch, which starts the run's clock. Reads the
+/// contact table in place, without allocating.
+bool aggregates_touch(const Simulation& sim, std::size_t n_tar);
 
 /// Sets up (physics.md §7.2) and runs one collision to its end rule, then analyses it.
 /// Throws ConfigError for bad inputs (naming them) and SimulationError for a step cap or an
