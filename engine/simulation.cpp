@@ -93,6 +93,15 @@ void sum_block(const SumInput& g, std::size_t b, std::size_t p0, std::size_t p1,
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat doubles");
 double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
 
+/// |x_p − x0_p|², the squared move of particle p since x0 was taken, 3-vectors as flat
+/// doubles [m²].
+inline double squared_move(const double* x, const double* x0, std::size_t p) {
+    const double dx = x[3 * p] - x0[3 * p];
+    const double dy = x[3 * p + 1] - x0[3 * p + 1];
+    const double dz = x[3 * p + 2] - x0[3 * p + 2];
+    return (dx * dx + dy * dy) + dz * dz;
+}
+
 /// The half kick u += c a of particles [p0, p1), 3-vectors as flat doubles.
 void kick_block(double* u, const double* a, double c, std::size_t p0, std::size_t p1) {
 #pragma omp simd
@@ -250,25 +259,19 @@ void Simulation::rebuild_neighbors() {
     // only if one of its particles has moved more than half the difference since, so while
     // none has, the kept pairs are exactly those the grid would find now.
     const std::size_t n = particles_.size();
-    bool outer_valid = outer_built_;
+    bool outer_valid = !position_at_outer_.empty();  // empty until the first grid search
     if (outer_valid) {
         const double* const x = flat(particles_.position);
         const double* const x0 = flat(position_at_outer_);
         double max_move2 = 0.0;  // [m²]
 #pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : max_move2)
-        for (std::size_t p = 0; p < n; ++p) {
-            const double dx = x[3 * p] - x0[3 * p];
-            const double dy = x[3 * p + 1] - x0[3 * p + 1];
-            const double dz = x[3 * p + 2] - x0[3 * p + 2];
-            max_move2 = std::max(max_move2, (dx * dx + dy * dy) + dz * dz);
-        }
+        for (std::size_t p = 0; p < n; ++p) max_move2 = std::max(max_move2, squared_move(x, x0, p));
         outer_valid = max_move2 <= outer_half_margin2_;
     }
     if (!outer_valid) {
         grid_.find_pairs(particles_.position, storage_index_, storage_index_, outer_cutoff_,
                          threads_, outer_candidates_);
         position_at_outer_ = particles_.position;
-        outer_built_ = true;
     }
     // The grid's own test: a pair is kept unless its squared distance is >= cutoff². Every
     // pair is written and the count advanced by the test, without a branch (a third or so
@@ -465,10 +468,7 @@ void Simulation::step() {
         double block_finite = 0.0;  // x − x: 0 for finite x, NaN otherwise
 #pragma omp simd reduction(max : block_move2) reduction(+ : block_finite)
         for (std::size_t p = p0; p < p1; ++p) {
-            const double dx = x[3 * p] - x0[3 * p];
-            const double dy = x[3 * p + 1] - x0[3 * p + 1];
-            const double dz = x[3 * p + 2] - x0[3 * p + 2];
-            block_move2 = std::max(block_move2, (dx * dx + dy * dy) + dz * dz);
+            block_move2 = std::max(block_move2, squared_move(x, x0, p));
             const double sum = (x[3 * p] + x[3 * p + 1]) + x[3 * p + 2];
             block_finite += sum - sum;
         }

@@ -124,7 +124,6 @@ private:
     double half_skin2_;       ///< (skin/2)² [m²]
     double outer_cutoff_;     ///< neighbor_cutoff_ + outer_extra_skins skin [m]
     double outer_half_margin2_;  ///< ((outer_cutoff_ − neighbor_cutoff_)/2)² [m²]
-    bool outer_built_ = false;
 
     Particles particles_;
     std::vector<std::uint32_t> index_of_id_;
@@ -133,7 +132,7 @@ private:
     CellGrid grid_;
     std::vector<Candidate> candidates_;
     std::vector<Candidate> outer_candidates_;  ///< pairs within outer_cutoff_ at the outer build
-    std::vector<Vec3> position_at_outer_;
+    std::vector<Vec3> position_at_outer_;  ///< at the last grid search; empty before it
     ContactTable table_;
     std::vector<Vec3> entry_force_;      ///< per table entry: force on its lo particle [N]
     std::vector<Vec3> entry_torque_lo_;  ///< per entry, frictional models only [N m]
