@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "engine/integrate/velocity_verlet.hpp"
 
@@ -68,6 +69,41 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
         motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
     }
     write_entry(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
+}
+
+/// detail::pointer_springs_energy of lane arithmetic: U_s + U_r [J] of pointers a (lo) and b
+/// (hi) about normal c, for r1 = r_s, R = r_r and ½k_s, ½k_r.
+[[gnu::always_inline]] inline double pointer_springs_energy(double ax, double ay, double az,
+                                                            double bx, double by, double bz,
+                                                            double cx, double cy, double cz,
+                                                            double r_s, double r_r,
+                                                            double half_k_s, double half_k_r) {
+    const double dx = ax - bx, dy = ay - by, dz = az - bz;
+    const double dn_n = (dx * cx + dy * cy) + dz * cz;
+    const double zx = r_s * (dx - dn_n * cx);
+    const double zy = r_s * (dy - dn_n * cy);
+    const double zz = r_s * (dz - dn_n * cz);
+    const double xx = r_r * (ax + bx);
+    const double xy = r_r * (ay + by);
+    const double xz = r_r * (az + bz);
+    return half_k_s * ((zx * zx + zy * zy) + zz * zz) + half_k_r * ((xx * xx + xy * xy) + xz * xz);
+}
+
+/// shifted_pointer (engine/contact/pointer.hpp) of lane arithmetic: p ← normalise(p − α s e),
+/// α = 1/[1 − (p·ê)²].
+[[gnu::always_inline]] inline void shifted_pointer(double& px, double& py, double& pz, double ex,
+                                                   double ey, double ez, double s) {
+    const double e2 = (ex * ex + ey * ey) + ez * ez;
+    const double pe = (px * ex + py * ey) + pz * ez;
+    const double alpha = 1.0 / (1.0 - pe * pe / e2);
+    const double as = alpha * s;
+    const double qx = px - as * ex, qy = py - as * ey, qz = pz - as * ez;
+    const double q2 = (qx * qx + qy * qy) + qz * qz;
+    const double root = std::sqrt(q2);
+    const double norm = q2 > 0.0 ? root : 1.0;  // as Eigen's normalized(): q / 1 = q
+    px = qx / norm;
+    py = qy / norm;
+    pz = qz / norm;
 }
 
 /**
@@ -199,7 +235,8 @@ template <bool Frictional, bool Damped>
     }
 
     // Normal: distance, events, Newton's start. A lane is live if it is (or becomes) a
-    // contact; slow if evaluate() must do it (an event or Newton's fallback).
+    // contact; slow if evaluate() must do it (an event or Newton's fallback; a spring clamp
+    // is a clamp lane of the frictional pass instead).
     alignas(64) double ncx[block_size], ncy[block_size], ncz[block_size];  // n_c [1]
     alignas(64) double dist[block_size], q[block_size], root[block_size];
     alignas(64) Mask live[block_size], slow[block_size], active[block_size];
@@ -270,6 +307,12 @@ template <bool Frictional, bool Damped>
     alignas(64) double tlx[block_size], tly[block_size], tlz[block_size];  // on lo [N m]
     alignas(64) double thx[block_size], thy[block_size], thz[block_size];  // on hi [N m]
     alignas(64) double phi[block_size];                                    // φ [rad]
+    // Lanes whose only departure from the fast path is a spring clamp: the clamp pass below
+    // does them, with what each clamp dissipates (booked in entry order at the end).
+    alignas(64) Mask clamp_lane[block_size];
+    alignas(64) double dis_sliding[block_size], dis_rolling[block_size], dis_twisting[block_size];
+    alignas(64) Mask books_sliding[block_size], books_rolling[block_size], books_twisting[block_size];
+    Mask any_clamp = 0.0, any_slide = 0.0, any_roll = 0.0;  // over the clamp lanes
     if constexpr (Frictional) {
         const SlidingSpring& sliding = *m.sliding;
         const RollingSpring& rolling = *m.rolling;
@@ -282,7 +325,7 @@ template <bool Frictional, bool Damped>
         const double* nmy = st.normal_y.data() + b;
         const double* nmz = st.normal_z.data() + b;
         const double* tw = st.twist.data() + b;
-#pragma omp simd
+#pragma omp simd reduction(max : any_clamp, any_slide, any_roll)
         for (int l = 0; l < n; ++l) {
             // Sliding: Δn = n_i − n_j, ζ = r1 (Δn − (Δn·n_c) n_c).
             const double dnx = nix[l] - njx[l];
@@ -310,7 +353,10 @@ template <bool Frictional, bool Damped>
             const bool twists = !(std::abs(p) - twisting.critical_angle <= 0.0);
             const bool clamps = slides | rolls | twists;
             const bool fast = (live[l] != 0) & (slow[l] == 0);
-            slow[l] = (live[l] != 0) & clamps ? 1.0 : slow[l];
+            clamp_lane[l] = fast & clamps ? 1.0 : 0.0;
+            any_clamp = std::max(any_clamp, clamp_lane[l]);
+            any_slide = std::max(any_slide, fast & slides ? 1.0 : 0.0);
+            any_roll = std::max(any_roll, fast & rolls ? 1.0 : 0.0);
             const bool keep = fast & !clamps;
             // Sliding force and torques (SlidingSpring::add).
             const double c = k_s_r * dn_n / dist[l];
@@ -352,6 +398,157 @@ template <bool Frictional, bool Damped>
             thy[l] = keep ? by : 0.0;
             thz[l] = keep ? bz : 0.0;
             phi[l] = p;
+        }
+
+        // The clamp pass: evaluate()'s clamps, sliding then rolling on the turned pointers,
+        // then the twist; the forces and torques of the clamped springs; and what each clamp
+        // dissipates, under ClampDissipation. Expression for expression as evaluate() and the
+        // springs' clamp(), add() and potential() compute them, so the lanes come out
+        // bitwise as evaluate() gives them. Every lane is computed and only clamp lanes are
+        // kept: the others may hold an infinity or a NaN here (a clamp that does not act).
+        if (any_clamp != 0.0) {
+            const bool plastic_work = m.clamp_dissipation == ClampDissipation::PlasticWork;
+            const double r_s = sliding.radius, r_r = rolling.reduced_radius;
+            const double half_k_s = 0.5 * sliding.stiffness;
+            const double half_k_r = 0.5 * rolling.stiffness;
+            const double half_k_t = 0.5 * twisting.stiffness;
+            // One pointer clamp, SlidingSpring::clamp (sliding_mode) or RollingSpring::clamp,
+            // in place on the lanes' pointers a (lo) and b (hi): where the displacement, ζ or
+            // ξ, exceeds `crit`, the pointers shift by shift_a and shift_b along its excess,
+            // and the drop of U_s + U_r, less the plastic work, goes to `dissipated`, booked
+            // where the clamp acts (`books`).
+            alignas(64) double ax[block_size], ay[block_size], az[block_size];
+            alignas(64) double bx[block_size], by[block_size], bz[block_size];
+#pragma omp simd
+            for (int l = 0; l < n; ++l) {
+                ax[l] = nix[l], ay[l] = niy[l], az[l] = niz[l];
+                bx[l] = njx[l], by[l] = njy[l], bz[l] = njz[l];
+            }
+            auto clamp_pass = [&](auto sliding_mode, double crit2, double crit, double shift_a,
+                                  double shift_b, double half_k, double* dissipated,
+                                  Mask* books) __attribute__((always_inline)) {
+#pragma omp simd
+                for (int l = 0; l < n; ++l) {
+                    const double cx = ncx[l], cy = ncy[l], cz = ncz[l];
+                    const double e_before = pointer_springs_energy(
+                        ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz, r_s, r_r, half_k_s,
+                        half_k_r);
+                    double ux, uy, uz;  // the displacement [m]
+                    if constexpr (decltype(sliding_mode)::value) {  // ζ = r1 (Δn − (Δn·n_c) n_c)
+                        const double dx = ax[l] - bx[l], dy = ay[l] - by[l], dz = az[l] - bz[l];
+                        const double dn_n = (dx * cx + dy * cy) + dz * cz;
+                        ux = r_s * (dx - dn_n * cx);
+                        uy = r_s * (dy - dn_n * cy);
+                        uz = r_s * (dz - dn_n * cz);
+                    } else {  // ξ = R (n_i + n_j)
+                        ux = r_r * (ax[l] + bx[l]);
+                        uy = r_r * (ay[l] + by[l]);
+                        uz = r_r * (az[l] + bz[l]);
+                    }
+                    const double u2 = (ux * ux + uy * uy) + uz * uz;
+                    const bool clamps = (clamp_lane[l] != 0) & !(u2 <= crit2);
+                    const double u = std::sqrt(u2);
+                    const double k = 1.0 - crit / u;
+                    const double ex = k * ux, ey = k * uy, ez = k * uz;  // excess [m]
+                    double sax = ax[l], say = ay[l], saz = az[l];
+                    double sbx = bx[l], sby = by[l], sbz = bz[l];
+                    shifted_pointer(sax, say, saz, ex, ey, ez, shift_a);
+                    shifted_pointer(sbx, sby, sbz, ex, ey, ez, shift_b);
+                    ax[l] = clamps ? sax : ax[l];
+                    ay[l] = clamps ? say : ay[l];
+                    az[l] = clamps ? saz : az[l];
+                    bx[l] = clamps ? sbx : bx[l];
+                    by[l] = clamps ? sby : by[l];
+                    bz[l] = clamps ? sbz : bz[l];
+                    const double over = clamps ? u - crit : 0.0;
+                    const double e_after = pointer_springs_energy(
+                        ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz, r_s, r_r, half_k_s,
+                        half_k_r);
+                    const double plastic = plastic_work ? (half_k * over) * over : 0.0;
+                    dissipated[l] = (e_before - e_after) - plastic;
+                    books[l] = over > 0.0 ? 1.0 : 0.0;
+                }
+            };
+            // SlidingSpring::clamp, then RollingSpring::clamp on the pointers it left. A
+            // pass no lane needs is skipped (most clamps roll or twist; sliding is rare): a
+            // lane that does not slide keeps its pointers, so its rolling test above holds.
+            if (any_slide != 0.0) {
+                const double shift_s = 1.0 / (2.0 * r_s);
+                clamp_pass(std::true_type{}, zeta_crit2, sliding.critical_displacement, shift_s,
+                           -shift_s, half_k_s, dis_sliding, books_sliding);
+            } else {
+                std::fill_n(books_sliding, n, 0.0);
+            }
+            if (any_slide != 0.0 || any_roll != 0.0) {
+                const double shift_r = 1.0 / (2.0 * r_r);
+                clamp_pass(std::false_type{}, xi_crit2, rolling.critical_displacement, shift_r,
+                           shift_r, half_k_r, dis_rolling, books_rolling);
+            } else {
+                std::fill_n(books_rolling, n, 0.0);
+            }
+            // TwistingSpring::clamp of the updated twist; the forces and torques of the
+            // clamped springs (SlidingSpring::add, RollingSpring::add, TwistingSpring::add),
+            // as the fast path above computes them.
+#pragma omp simd
+            for (int l = 0; l < n; ++l) {
+                const bool keep = clamp_lane[l] != 0;
+                const double p = phi[l];
+                const double over_t = std::abs(p) - twisting.critical_angle;
+                const bool twists = !(over_t <= 0.0);
+                const double p_clamped = twists ? std::copysign(twisting.critical_angle, p) : p;
+                const double plastic_t = plastic_work ? (half_k_t * over_t) * over_t : 0.0;
+                dis_twisting[l] =
+                    ((half_k_t * p) * p - (half_k_t * p_clamped) * p_clamped) - plastic_t;
+                books_twisting[l] = keep & (over_t > 0.0) ? 1.0 : 0.0;
+                const double cx = ncx[l], cy = ncy[l], cz = ncz[l];
+                const double dx = ax[l] - bx[l], dy = ay[l] - by[l], dz = az[l] - bz[l];
+                const double dn_n = (dx * cx + dy * cy) + dz * cz;
+                const double zx = r_s * (dx - dn_n * cx);
+                const double zy = r_s * (dy - dn_n * cy);
+                const double zz = r_s * (dz - dn_n * cz);
+                const double c = k_s_r * dn_n / dist[l];
+                double tax = 0.0, tay = 0.0, taz = 0.0;
+                double tbx = 0.0, tby = 0.0, tbz = 0.0;
+                tax -= k_s_r * (ay[l] * zz - az[l] * zy);
+                tay -= k_s_r * (az[l] * zx - ax[l] * zz);
+                taz -= k_s_r * (ax[l] * zy - ay[l] * zx);
+                tbx += k_s_r * (by[l] * zz - bz[l] * zy);
+                tby += k_s_r * (bz[l] * zx - bx[l] * zz);
+                tbz += k_s_r * (bx[l] * zy - by[l] * zx);
+                const double rx = k_r_rr * (ay[l] * bz[l] - az[l] * by[l]);
+                const double ry = k_r_rr * (az[l] * bx[l] - ax[l] * bz[l]);
+                const double rz = k_r_rr * (ax[l] * by[l] - ay[l] * bx[l]);
+                tax -= rx;
+                tay -= ry;
+                taz -= rz;
+                tbx += rx;
+                tby += ry;
+                tbz += rz;
+                const double kp = twisting.stiffness * p_clamped;
+                const double tx = kp * cx, ty = kp * cy, tz = kp * cz;
+                tax -= tx;
+                tay -= ty;
+                taz -= tz;
+                tbx += tx;
+                tby += ty;
+                tbz += tz;
+                fx[l] = keep ? fx[l] + c * zx : fx[l];
+                fy[l] = keep ? fy[l] + c * zy : fy[l];
+                fz[l] = keep ? fz[l] + c * zz : fz[l];
+                tlx[l] = keep ? tax : tlx[l];
+                tly[l] = keep ? tay : tly[l];
+                tlz[l] = keep ? taz : tlz[l];
+                thx[l] = keep ? tbx : thx[l];
+                thy[l] = keep ? tby : thy[l];
+                thz[l] = keep ? tbz : thz[l];
+                nix[l] = keep ? ax[l] : nix[l];
+                niy[l] = keep ? ay[l] : niy[l];
+                niz[l] = keep ? az[l] : niz[l];
+                njx[l] = keep ? bx[l] : njx[l];
+                njy[l] = keep ? by[l] : njy[l];
+                njz[l] = keep ? bz[l] : njz[l];
+                phi[l] = keep ? p_clamped : phi[l];
+            }
         }
     }
 
@@ -401,6 +598,7 @@ template <bool Frictional, bool Damped>
         finite_lane[l] = t - t == 0.0 ? 1.0 : 0.0;
         any_slow_or_bad = std::max(any_slow_or_bad, std::max(slow[l], 1.0 - finite_lane[l]));
     }
+    any_slow_or_bad = std::max(any_slow_or_bad, any_clamp);
 
     // Every lane's outputs as the fast path computed them (zero for a slow lane; evaluate()
     // overwrites those below).
@@ -420,7 +618,7 @@ template <bool Frictional, bool Damped>
     }
 
     // Slow lanes through evaluate(), and the ledger and the checks, in entry order; most
-    // blocks have neither a slow lane nor a bad one, and only the ledger to add.
+    // blocks have neither a slow lane nor a clamp nor a bad one, and only the ledger to add.
     ContactTally& tally = *out.tally;
     auto book_viscous = [&](int l) {  // E_dis,v of a fast lane
         if constexpr (Damped) {
@@ -447,6 +645,19 @@ template <bool Frictional, bool Damped>
             write_entry(out, e, evaluate_and_book(m, st, e, s, motion, dt, out), Frictional);
         } else {
             book_viscous(l);
+            if constexpr (Frictional) {  // each channel in entry order, as evaluate() books
+                if (clamp_lane[l] != 0) {
+                    if (books_sliding[l] != 0) {
+                        tally.dissipated[EnergyChannel::Sliding] += dis_sliding[l];
+                    }
+                    if (books_rolling[l] != 0) {
+                        tally.dissipated[EnergyChannel::Rolling] += dis_rolling[l];
+                    }
+                    if (books_twisting[l] != 0) {
+                        tally.dissipated[EnergyChannel::Twisting] += dis_twisting[l];
+                    }
+                }
+            }
             if (*out.bad_entry < 0 && finite_lane[l] == 0.0) {
                 *out.bad_entry = static_cast<std::int64_t>(e);
             }

@@ -9,7 +9,9 @@
  * gathered kinematics are plain arrays, in `#pragma omp simd` loops the compiler vectorises:
  * the JKR Newton step, the drag, the springs' displacements, forces and torques, and the
  * twist update are computed for every lane of a block at once, branches turned into masks.
- * The lanes that need the rare paths — a contact created or broken, a clamp that acts, a
+ * A block where a spring clamp acts (in a collision, one block in three: mostly rolling and
+ * twisting clamps) runs a clamp pass, the clamps of evaluate() lane by lane in the same
+ * vector arithmetic. The lanes that need the rare paths — a contact created or broken, a
  * Newton step that falls back to the closed form — are handed to evaluate() of
  * engine/contact/model.hpp one at a time, which stays the one definition of the physics.
  * Each lane performs the same floating-point operations, in the same order, as evaluate()

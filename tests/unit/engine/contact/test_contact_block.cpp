@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/contact/contact_block.hpp"
@@ -168,30 +169,32 @@ const ModelCase models[] = {{"frictional_tvis0", true, 0.0},
                             {"frictionless_tvis6", false, 6e-12}};
 
 TEST(ContactBlock, EqualsOneByOneBitwiseForEveryModelAndLaneKind) {
-    for (const ModelCase& mc : models) {
-        SCOPED_TRACE(mc.name);
-        const ContactModel m = ContactModel::make(ice, mc.friction, mc.t_vis);
-        for (const std::size_t entries : {1u, 15u, 16u, 17u, 100u, 333u}) {
-            SCOPED_TRACE(entries);
-            const Scene s = make_scene(entries, 7 + entries);
-            const Outcome one = run(m, s, false);
-            const Outcome blocked = run(m, s, true);
-            expect_bitwise_equal(blocked, one, mc.friction);
-            if (entries == 333) {
-                // The scene exercises what it claims: events both ways, clamps and drag.
-                EXPECT_GT(one.tally.connections, 0);
-                EXPECT_GT(one.tally.disconnections, 0);
-                if (mc.friction) {
-                    EXPECT_GT(one.tally.dissipated[EnergyChannel::Sliding], 0.0);
-                    EXPECT_GT(one.tally.dissipated[EnergyChannel::Rolling], 0.0);
-                    EXPECT_GT(one.tally.dissipated[EnergyChannel::Twisting], 0.0);
-                }
-                if (mc.t_vis > 0.0) {
-                    EXPECT_NE(one.tally.dissipated[EnergyChannel::Viscous], 0.0);
+    // Both ways of booking a clamp: the clamp lanes must book what evaluate() books.
+    for (const ClampDissipation mode : {ClampDissipation::PlasticWork, ClampDissipation::ExactDrop})
+        for (const ModelCase& mc : models) {
+            SCOPED_TRACE(std::string(mc.name) + ", " + std::string(to_string(mode)));
+            const ContactModel m = ContactModel::make(ice, mc.friction, mc.t_vis, mode);
+            for (const std::size_t entries : {1u, 15u, 16u, 17u, 100u, 333u}) {
+                SCOPED_TRACE(entries);
+                const Scene s = make_scene(entries, 7 + entries);
+                const Outcome one = run(m, s, false);
+                const Outcome blocked = run(m, s, true);
+                expect_bitwise_equal(blocked, one, mc.friction);
+                if (entries == 333) {
+                    // The scene exercises what it claims: events both ways, clamps and drag.
+                    EXPECT_GT(one.tally.connections, 0);
+                    EXPECT_GT(one.tally.disconnections, 0);
+                    if (mc.friction) {
+                        EXPECT_GT(one.tally.dissipated[EnergyChannel::Sliding], 0.0);
+                        EXPECT_GT(one.tally.dissipated[EnergyChannel::Rolling], 0.0);
+                        EXPECT_GT(one.tally.dissipated[EnergyChannel::Twisting], 0.0);
+                    }
+                    if (mc.t_vis > 0.0) {
+                        EXPECT_NE(one.tally.dissipated[EnergyChannel::Viscous], 0.0);
+                    }
                 }
             }
         }
-    }
 }
 
 TEST(ContactBlock, ReportsTheSameFirstNonFiniteEntry) {
