@@ -26,7 +26,8 @@ endforeach()
 # uninterrupted reference run that the 1-rank, more-workers-than-tasks, kill/resume and
 # signal tests compare with, bitwise, as do heartbeat (--progress-s lines on 1 and 2 ranks)
 # and serial_stop (a stop signal during a 1-rank task: acknowledged, the task given up, exit 3,
-# resumed).
+# resumed); dry_run checks `--dry-run` (nothing written, each model timed) on a new and on the
+# finished reference campaign.
 set(DUSTDEM_CAMPAIGN_TEST_WORK ${CMAKE_CURRENT_BINARY_DIR}/campaign_runs)
 function(dustdem_add_campaign_cli_test scenario ranks)
     add_test(NAME mpi_campaign_${scenario}
@@ -37,7 +38,7 @@ function(dustdem_add_campaign_cli_test scenario ranks)
         ENVIRONMENT "${DUSTDEM_MPI_ENV}" PROCESSORS ${ranks} ${ARGN})
 endfunction()
 dustdem_add_campaign_cli_test(smoke_np2 2 FIXTURES_SETUP campaign_smoke_reference)
-foreach(scenario np1 more_workers kill_resume signal_stop heartbeat from_files mass_ratio)
+foreach(scenario np1 more_workers kill_resume signal_stop heartbeat from_files mass_ratio dry_run)
     dustdem_add_campaign_cli_test(${scenario} 2 FIXTURES_REQUIRED campaign_smoke_reference)
 endforeach()
 dustdem_add_campaign_cli_test(serial_stop 1 FIXTURES_REQUIRED campaign_smoke_reference)

@@ -326,6 +326,42 @@ EOF
     "$python" "$checker" compare slow.h5 "$reference" || fail "resumed results differ"
     ;;
 
+dry_run)
+    # `campaign run --dry-run` changes nothing, times each model on its own first task in
+    # schedule order (lowest v_col, highest B_off^2: tasks 1 and 5 of jobs/smoke.json), and
+    # costs every task at its own model's time per step; on a finished campaign nothing is
+    # left to run and the file stays byte for byte as it was.
+    run_campaign 0 dry run "$smoke" --out dry.h5 --dry-run --calibration-steps 50
+    [ "$rc" -eq 0 ] || fail "the dry run exited $rc: $(cat dry.err)"
+    [ ! -e dry.h5 ] && [ ! -e dry.h5.lock ] || fail "the dry run wrote $(ls)"
+    grep -q 'frictionless_tvis6: task 5 ' dry.err || fail "no calibration line per model: $(cat dry.err)"
+    "$python" - <<'EOF' || fail "the dry-run report is not what it must be: $(cat dry.out)"
+import json
+d = json.load(open("dry.out"))
+cal = d["calibration"]
+assert [c["model"] for c in cal] == ["frictional_tvis0", "frictionless_tvis6"], cal
+assert [c["task"] for c in cal] == [1, 5], cal
+assert all(c["steps"] == 50 and c["s_per_step"] > 0 for c in cal), cal
+assert [(c["v_col_m_s"], c["b_off2"]) for c in cal] == [(10.0, 0.5)] * 2, cal
+assert d["to_run"] == 8 and d["done"] == 0, d
+# Both models have the same steps per task (one material, one end rule), so the cost is half
+# the steps at each model's time per step.
+threads = cal[0]["threads"]
+expected = d["estimated_steps_left"] / 2 * sum(c["s_per_step"] for c in cal) * threads / 3600
+assert abs(d["core_hours_left"] - expected) <= 1e-12 * expected, (d["core_hours_left"], expected)
+assert d["core_hours_left_max"] > d["core_hours_left"], d
+EOF
+    cp "$reference" done.h5
+    sum_before=$(sha256sum done.h5)
+    run_campaign 0 dry_done run "$smoke" --out done.h5 --dry-run --calibration-steps 20
+    [ "$rc" -eq 0 ] || fail "the dry run of a finished campaign exited $rc: $(cat dry_done.err)"
+    grep -q '8 done, 0 failed, 0 still to run' dry_done.err ||
+        fail "the dry run does not count the finished tasks: $(cat dry_done.err)"
+    [ "$(sha256sum done.h5)" = "$sum_before" ] || fail "the dry run changed the campaign file"
+    "$python" -c "import json; d = json.load(open('dry_done.out')); assert d['core_hours_left'] == 0, d" ||
+        fail "a finished campaign has core-hours left: $(cat dry_done.out)"
+    ;;
+
 from_files)
     # design.md §3 `aggregates`: jobs/smoke.json with both sides read from the files
     # `dustdem aggregate` writes for realization 0 of its seed must give bitwise its results
