@@ -284,17 +284,28 @@ template <bool Frictional, bool Damped>
 
     alignas(64) double fx[block_size], fy[block_size], fz[block_size];  // on lo [N]
     alignas(64) double viscous[block_size];                              // E_dis,v [J]
+    // NormalJkr::force and ViscousDamping::force written out, their constants hoisted
+    // (4 F_c, a0 and the drag coefficient, each product in the order the member functions
+    // form it), and the Newton flag folded in its own loop: as one loop calling the member
+    // functions, GCC 12 left this loop scalar in every compilation.
+    const double four_f_c = 4.0 * jkr.pull_off_force;
+    const double a0 = jkr.contact_radius0;
+    const double drag = Damped ? m.damping->coefficient : 0.0;
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
         slow[l] = active[l] != 0 ? 1.0 : slow[l];  // not converged in newton_max_steps
+    }
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
         const bool fast = (live[l] != 0) & (slow[l] == 0);
         const double x = root[l];
-        double f_normal = jkr.force(x);
+        const double x3 = x * x * x;
+        double f_normal = four_f_c * (x3 * x3 - x3);  // F_E
         double dis = 0.0;
         if constexpr (Damped) {
-            const double a = jkr.contact_radius0 * x * x;
+            const double a = a0 * x * x;  // contact radius [m]
             const double v_rel = -((vx[l] * ncx[l] + vy[l] * ncy[l]) + vz[l] * ncz[l]);
-            const double f_drag = m.damping->force(a, v_rel);
+            const double f_drag = drag * a * v_rel;  // F_D
             f_normal += f_drag;
             dis = f_drag * v_rel * dt;
         }
