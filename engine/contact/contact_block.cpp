@@ -106,6 +106,54 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
     pz = qz / norm;
 }
 
+/// The constants of the three springs as spring_forces() uses them.
+struct SpringConstants {
+    double r_s;     ///< r1 of the sliding spring [m]
+    double k_s_r;   ///< k_s r1 [N]
+    double k_r_rr;  ///< k_r R² [N m]
+    double k_t;     ///< k_t [N m rad^-2]
+};
+
+/// SlidingSpring::add, RollingSpring::add and TwistingSpring::add of one lane, each product in
+/// the member functions' order: the sliding force on lo [N] and the torques on lo and hi
+/// [N m] (from zero), for pointers a (lo) and b (hi), normal c, centre distance d [m] and
+/// twist p [rad].
+[[gnu::always_inline]] inline void spring_forces(const SpringConstants& k, double ax, double ay,
+                                                 double az, double bx, double by, double bz,
+                                                 double cx, double cy, double cz, double d,
+                                                 double p, double (&force)[3],
+                                                 double (&torque_lo)[3], double (&torque_hi)[3]) {
+    // Sliding: Δn = n_i − n_j, ζ = r1 (Δn − (Δn·n_c) n_c).
+    const double dx = ax - bx, dy = ay - by, dz = az - bz;
+    const double dn_n = (dx * cx + dy * cy) + dz * cz;
+    const double zx = k.r_s * (dx - dn_n * cx);
+    const double zy = k.r_s * (dy - dn_n * cy);
+    const double zz = k.r_s * (dz - dn_n * cz);
+    const double c = k.k_s_r * dn_n / d;
+    force[0] = c * zx, force[1] = c * zy, force[2] = c * zz;
+    double tax = 0.0, tay = 0.0, taz = 0.0;
+    double tbx = 0.0, tby = 0.0, tbz = 0.0;
+    tax -= k.k_s_r * (ay * zz - az * zy);
+    tay -= k.k_s_r * (az * zx - ax * zz);
+    taz -= k.k_s_r * (ax * zy - ay * zx);
+    tbx += k.k_s_r * (by * zz - bz * zy);
+    tby += k.k_s_r * (bz * zx - bx * zz);
+    tbz += k.k_s_r * (bx * zy - by * zx);
+    // Rolling: k_r R² n_i × n_j.
+    const double rx = k.k_r_rr * (ay * bz - az * by);
+    const double ry = k.k_r_rr * (az * bx - ax * bz);
+    const double rz = k.k_r_rr * (ax * by - ay * bx);
+    tax -= rx, tay -= ry, taz -= rz;
+    tbx += rx, tby += ry, tbz += rz;
+    // Twisting: k_t φ n_c.
+    const double kp = k.k_t * p;
+    const double tx = kp * cx, ty = kp * cy, tz = kp * cz;
+    tax -= tx, tay -= ty, taz -= tz;
+    tbx += tx, tby += ty, tbz += tz;
+    torque_lo[0] = tax, torque_lo[1] = tay, torque_lo[2] = taz;
+    torque_hi[0] = tbx, torque_hi[1] = tby, torque_hi[2] = tbz;
+}
+
 /**
  * Entries [b, b + n), n ≤ block_size. Frictional: all three springs (rolling, sliding,
  * twisting); Damped: the viscous drag. Every expression below is the one evaluate() and the
@@ -332,6 +380,7 @@ template <bool Frictional, bool Damped>
         const double xi_crit2 = rolling.critical_displacement * rolling.critical_displacement;
         const double k_s_r = sliding.stiffness * sliding.radius;
         const double k_r_rr = rolling.stiffness * rolling.reduced_radius * rolling.reduced_radius;
+        const SpringConstants springs{sliding.radius, k_s_r, k_r_rr, twisting.stiffness};
         const double* nmx = st.normal_x.data() + b;
         const double* nmy = st.normal_y.data() + b;
         const double* nmz = st.normal_z.data() + b;
@@ -369,45 +418,18 @@ template <bool Frictional, bool Damped>
             any_slide = std::max(any_slide, fast & slides ? 1.0 : 0.0);
             any_roll = std::max(any_roll, fast & rolls ? 1.0 : 0.0);
             const bool keep = fast & !clamps;
-            // Sliding force and torques (SlidingSpring::add).
-            const double c = k_s_r * dn_n / dist[l];
-            const double sfx = c * zx, sfy = c * zy, sfz = c * zz;
-            double ax = 0.0, ay = 0.0, az = 0.0;  // torque on lo
-            double bx = 0.0, by = 0.0, bz = 0.0;  // torque on hi
-            ax -= k_s_r * (niy[l] * zz - niz[l] * zy);
-            ay -= k_s_r * (niz[l] * zx - nix[l] * zz);
-            az -= k_s_r * (nix[l] * zy - niy[l] * zx);
-            bx += k_s_r * (njy[l] * zz - njz[l] * zy);
-            by += k_s_r * (njz[l] * zx - njx[l] * zz);
-            bz += k_s_r * (njx[l] * zy - njy[l] * zx);
-            // Rolling torques (RollingSpring::add).
-            const double rx = k_r_rr * (niy[l] * njz[l] - niz[l] * njy[l]);
-            const double ry = k_r_rr * (niz[l] * njx[l] - nix[l] * njz[l]);
-            const double rz = k_r_rr * (nix[l] * njy[l] - niy[l] * njx[l]);
-            ax -= rx;
-            ay -= ry;
-            az -= rz;
-            bx += rx;
-            by += ry;
-            bz += rz;
-            // Twisting torques (TwistingSpring::add).
-            const double kp = twisting.stiffness * p;
-            const double tx = kp * ncx[l], ty = kp * ncy[l], tz = kp * ncz[l];
-            ax -= tx;
-            ay -= ty;
-            az -= tz;
-            bx += tx;
-            by += ty;
-            bz += tz;
-            fx[l] = keep ? fx[l] + sfx : fx[l];
-            fy[l] = keep ? fy[l] + sfy : fy[l];
-            fz[l] = keep ? fz[l] + sfz : fz[l];
-            tlx[l] = keep ? ax : 0.0;
-            tly[l] = keep ? ay : 0.0;
-            tlz[l] = keep ? az : 0.0;
-            thx[l] = keep ? bx : 0.0;
-            thy[l] = keep ? by : 0.0;
-            thz[l] = keep ? bz : 0.0;
+            double sf[3], ta[3], tb[3];
+            spring_forces(springs, nix[l], niy[l], niz[l], njx[l], njy[l], njz[l], ncx[l], ncy[l],
+                          ncz[l], dist[l], p, sf, ta, tb);
+            fx[l] = keep ? fx[l] + sf[0] : fx[l];
+            fy[l] = keep ? fy[l] + sf[1] : fy[l];
+            fz[l] = keep ? fz[l] + sf[2] : fz[l];
+            tlx[l] = keep ? ta[0] : 0.0;
+            tly[l] = keep ? ta[1] : 0.0;
+            tlz[l] = keep ? ta[2] : 0.0;
+            thx[l] = keep ? tb[0] : 0.0;
+            thy[l] = keep ? tb[1] : 0.0;
+            thz[l] = keep ? tb[2] : 0.0;
             phi[l] = p;
         }
 
@@ -511,47 +533,18 @@ template <bool Frictional, bool Damped>
                 dis_twisting[l] =
                     ((half_k_t * p) * p - (half_k_t * p_clamped) * p_clamped) - plastic_t;
                 books_twisting[l] = keep & (over_t > 0.0) ? 1.0 : 0.0;
-                const double cx = ncx[l], cy = ncy[l], cz = ncz[l];
-                const double dx = ax[l] - bx[l], dy = ay[l] - by[l], dz = az[l] - bz[l];
-                const double dn_n = (dx * cx + dy * cy) + dz * cz;
-                const double zx = r_s * (dx - dn_n * cx);
-                const double zy = r_s * (dy - dn_n * cy);
-                const double zz = r_s * (dz - dn_n * cz);
-                const double c = k_s_r * dn_n / dist[l];
-                double tax = 0.0, tay = 0.0, taz = 0.0;
-                double tbx = 0.0, tby = 0.0, tbz = 0.0;
-                tax -= k_s_r * (ay[l] * zz - az[l] * zy);
-                tay -= k_s_r * (az[l] * zx - ax[l] * zz);
-                taz -= k_s_r * (ax[l] * zy - ay[l] * zx);
-                tbx += k_s_r * (by[l] * zz - bz[l] * zy);
-                tby += k_s_r * (bz[l] * zx - bx[l] * zz);
-                tbz += k_s_r * (bx[l] * zy - by[l] * zx);
-                const double rx = k_r_rr * (ay[l] * bz[l] - az[l] * by[l]);
-                const double ry = k_r_rr * (az[l] * bx[l] - ax[l] * bz[l]);
-                const double rz = k_r_rr * (ax[l] * by[l] - ay[l] * bx[l]);
-                tax -= rx;
-                tay -= ry;
-                taz -= rz;
-                tbx += rx;
-                tby += ry;
-                tbz += rz;
-                const double kp = twisting.stiffness * p_clamped;
-                const double tx = kp * cx, ty = kp * cy, tz = kp * cz;
-                tax -= tx;
-                tay -= ty;
-                taz -= tz;
-                tbx += tx;
-                tby += ty;
-                tbz += tz;
-                fx[l] = keep ? fx[l] + c * zx : fx[l];
-                fy[l] = keep ? fy[l] + c * zy : fy[l];
-                fz[l] = keep ? fz[l] + c * zz : fz[l];
-                tlx[l] = keep ? tax : tlx[l];
-                tly[l] = keep ? tay : tly[l];
-                tlz[l] = keep ? taz : tlz[l];
-                thx[l] = keep ? tbx : thx[l];
-                thy[l] = keep ? tby : thy[l];
-                thz[l] = keep ? tbz : thz[l];
+                double sf[3], ta[3], tb[3];
+                spring_forces(springs, ax[l], ay[l], az[l], bx[l], by[l], bz[l], ncx[l], ncy[l],
+                              ncz[l], dist[l], p_clamped, sf, ta, tb);
+                fx[l] = keep ? fx[l] + sf[0] : fx[l];
+                fy[l] = keep ? fy[l] + sf[1] : fy[l];
+                fz[l] = keep ? fz[l] + sf[2] : fz[l];
+                tlx[l] = keep ? ta[0] : tlx[l];
+                tly[l] = keep ? ta[1] : tly[l];
+                tlz[l] = keep ? ta[2] : tlz[l];
+                thx[l] = keep ? tb[0] : thx[l];
+                thy[l] = keep ? tb[1] : thy[l];
+                thz[l] = keep ? tb[2] : thz[l];
                 nix[l] = keep ? ax[l] : nix[l];
                 niy[l] = keep ? ay[l] : niy[l];
                 niz[l] = keep ? az[l] : niz[l];
