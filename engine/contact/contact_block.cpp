@@ -71,22 +71,49 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
     write_entry(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
 }
 
-/// detail::pointer_springs_energy of lane arithmetic: U_s + U_r [J] of pointers a (lo) and b
-/// (hi) about normal c, for r1 = r_s, R = r_r and ½k_s, ½k_r.
-[[gnu::always_inline]] inline double pointer_springs_energy(double ax, double ay, double az,
-                                                            double bx, double by, double bz,
-                                                            double cx, double cy, double cz,
-                                                            double r_s, double r_r,
-                                                            double half_k_s, double half_k_r) {
+/// SlidingSpring::displacement of lane arithmetic: ζ = r1 (Δn − (Δn·n_c) n_c) [m] for
+/// pointers a (lo), b (hi), Δn = a − b, normal c and r1 = r_s; returns Δn·n_c [1].
+[[gnu::always_inline]] inline double sliding_displacement(double ax, double ay, double az,
+                                                          double bx, double by, double bz,
+                                                          double cx, double cy, double cz,
+                                                          double r_s, double (&zeta)[3]) {
     const double dx = ax - bx, dy = ay - by, dz = az - bz;
     const double dn_n = (dx * cx + dy * cy) + dz * cz;
-    const double zx = r_s * (dx - dn_n * cx);
-    const double zy = r_s * (dy - dn_n * cy);
-    const double zz = r_s * (dz - dn_n * cz);
-    const double xx = r_r * (ax + bx);
-    const double xy = r_r * (ay + by);
-    const double xz = r_r * (az + bz);
-    return half_k_s * ((zx * zx + zy * zy) + zz * zz) + half_k_r * ((xx * xx + xy * xy) + xz * xz);
+    zeta[0] = r_s * (dx - dn_n * cx);
+    zeta[1] = r_s * (dy - dn_n * cy);
+    zeta[2] = r_s * (dz - dn_n * cz);
+    return dn_n;
+}
+
+/// RollingSpring::displacement of lane arithmetic: ξ = R (a + b) [m], R = r_r.
+[[gnu::always_inline]] inline void rolling_displacement(double ax, double ay, double az,
+                                                        double bx, double by, double bz,
+                                                        double r_r, double (&xi)[3]) {
+    xi[0] = r_r * (ax + bx);
+    xi[1] = r_r * (ay + by);
+    xi[2] = r_r * (az + bz);
+}
+
+/// Both pointer displacements, ζ (sliding_displacement) and ξ (rolling_displacement) [m].
+[[gnu::always_inline]] inline void pointer_displacements(double ax, double ay, double az,
+                                                         double bx, double by, double bz,
+                                                         double cx, double cy, double cz,
+                                                         double r_s, double r_r,
+                                                         double (&zeta)[3], double (&xi)[3]) {
+    (void)sliding_displacement(ax, ay, az, bx, by, bz, cx, cy, cz, r_s, zeta);
+    rolling_displacement(ax, ay, az, bx, by, bz, r_r, xi);
+}
+
+/// |u|² as Eigen's squaredNorm() forms it.
+[[gnu::always_inline]] inline double squared_norm(const double (&u)[3]) {
+    return (u[0] * u[0] + u[1] * u[1]) + u[2] * u[2];
+}
+
+/// detail::pointer_springs_energy of lane arithmetic: U_s + U_r = ½k_s|ζ|² + ½k_r|ξ|² [J].
+[[gnu::always_inline]] inline double pointer_springs_energy(const double (&zeta)[3],
+                                                            const double (&xi)[3],
+                                                            double half_k_s, double half_k_r) {
+    return half_k_s * squared_norm(zeta) + half_k_r * squared_norm(xi);
 }
 
 /// shifted_pointer (engine/contact/pointer.hpp) of lane arithmetic: p ← normalise(p − α s e),
@@ -123,12 +150,9 @@ struct SpringConstants {
                                                  double cx, double cy, double cz, double d,
                                                  double p, double (&force)[3],
                                                  double (&torque_lo)[3], double (&torque_hi)[3]) {
-    // Sliding: Δn = n_i − n_j, ζ = r1 (Δn − (Δn·n_c) n_c).
-    const double dx = ax - bx, dy = ay - by, dz = az - bz;
-    const double dn_n = (dx * cx + dy * cy) + dz * cz;
-    const double zx = k.r_s * (dx - dn_n * cx);
-    const double zy = k.r_s * (dy - dn_n * cy);
-    const double zz = k.r_s * (dz - dn_n * cz);
+    double zeta[3];
+    const double dn_n = sliding_displacement(ax, ay, az, bx, by, bz, cx, cy, cz, k.r_s, zeta);
+    const double zx = zeta[0], zy = zeta[1], zz = zeta[2];
     const double c = k.k_s_r * dn_n / d;
     force[0] = c * zx, force[1] = c * zy, force[2] = c * zz;
     double tax = 0.0, tay = 0.0, taz = 0.0;
@@ -387,20 +411,12 @@ template <bool Frictional, bool Damped>
         const double* tw = st.twist.data() + b;
 #pragma omp simd reduction(max : any_clamp, any_slide, any_roll)
         for (int l = 0; l < n; ++l) {
-            // Sliding: Δn = n_i − n_j, ζ = r1 (Δn − (Δn·n_c) n_c).
-            const double dnx = nix[l] - njx[l];
-            const double dny = niy[l] - njy[l];
-            const double dnz = niz[l] - njz[l];
-            const double dn_n = (dnx * ncx[l] + dny * ncy[l]) + dnz * ncz[l];
-            const double zx = sliding.radius * (dnx - dn_n * ncx[l]);
-            const double zy = sliding.radius * (dny - dn_n * ncy[l]);
-            const double zz = sliding.radius * (dnz - dn_n * ncz[l]);
-            const bool slides = !((zx * zx + zy * zy) + zz * zz <= zeta_crit2);
-            // Rolling: ξ = R (n_i + n_j).
-            const double xx = rolling.reduced_radius * (nix[l] + njx[l]);
-            const double xy = rolling.reduced_radius * (niy[l] + njy[l]);
-            const double xz = rolling.reduced_radius * (niz[l] + njz[l]);
-            const bool rolls = !((xx * xx + xy * xy) + xz * xz <= xi_crit2);
+            // The displacements ζ and ξ of the turned pointers, against their critical ones.
+            double zeta[3], xi[3];
+            pointer_displacements(nix[l], niy[l], niz[l], njx[l], njy[l], njz[l], ncx[l], ncy[l],
+                                  ncz[l], sliding.radius, rolling.reduced_radius, zeta, xi);
+            const bool slides = !(squared_norm(zeta) <= zeta_crit2);
+            const bool rolls = !(squared_norm(xi) <= xi_crit2);
             // Twist: φ += Δt (ω_i − ω_j)·n_mid, n_mid = normalise(n_c,old + n_c).
             const double ux = nmx[l] + ncx[l];
             const double uy = nmy[l] + ncy[l];
@@ -463,22 +479,14 @@ template <bool Frictional, bool Damped>
 #pragma omp simd
                 for (int l = 0; l < n; ++l) {
                     const double cx = ncx[l], cy = ncy[l], cz = ncz[l];
-                    const double e_before = pointer_springs_energy(
-                        ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz, r_s, r_r, half_k_s,
-                        half_k_r);
-                    double ux, uy, uz;  // the displacement [m]
-                    if constexpr (decltype(sliding_mode)::value) {  // ζ = r1 (Δn − (Δn·n_c) n_c)
-                        const double dx = ax[l] - bx[l], dy = ay[l] - by[l], dz = az[l] - bz[l];
-                        const double dn_n = (dx * cx + dy * cy) + dz * cz;
-                        ux = r_s * (dx - dn_n * cx);
-                        uy = r_s * (dy - dn_n * cy);
-                        uz = r_s * (dz - dn_n * cz);
-                    } else {  // ξ = R (n_i + n_j)
-                        ux = r_r * (ax[l] + bx[l]);
-                        uy = r_r * (ay[l] + by[l]);
-                        uz = r_r * (az[l] + bz[l]);
-                    }
-                    const double u2 = (ux * ux + uy * uy) + uz * uz;
+                    double zeta[3], xi[3];
+                    pointer_displacements(ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz,
+                                          r_s, r_r, zeta, xi);
+                    const double e_before = pointer_springs_energy(zeta, xi, half_k_s, half_k_r);
+                    // The displacement this clamp limits [m].
+                    const double(&disp)[3] = decltype(sliding_mode)::value ? zeta : xi;
+                    const double ux = disp[0], uy = disp[1], uz = disp[2];
+                    const double u2 = squared_norm(disp);
                     const bool clamps = (clamp_lane[l] != 0) & !(u2 <= crit2);
                     const double u = std::sqrt(u2);
                     const double k = 1.0 - crit / u;
@@ -494,9 +502,11 @@ template <bool Frictional, bool Damped>
                     by[l] = clamps ? sby : by[l];
                     bz[l] = clamps ? sbz : bz[l];
                     const double over = clamps ? u - crit : 0.0;
-                    const double e_after = pointer_springs_energy(
-                        ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz, r_s, r_r, half_k_s,
-                        half_k_r);
+                    double zeta_after[3], xi_after[3];
+                    pointer_displacements(ax[l], ay[l], az[l], bx[l], by[l], bz[l], cx, cy, cz,
+                                          r_s, r_r, zeta_after, xi_after);
+                    const double e_after =
+                        pointer_springs_energy(zeta_after, xi_after, half_k_s, half_k_r);
                     const double plastic = plastic_work ? (half_k * over) * over : 0.0;
                     dissipated[l] = (e_before - e_after) - plastic;
                     books[l] = over > 0.0 ? 1.0 : 0.0;
