@@ -231,6 +231,7 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     for (std::size_t k = 0; k < n; ++k) index_of_id_[particles_.id[k]] = static_cast<std::uint32_t>(k);
     storage_index_.resize(n);
     for (std::size_t k = 0; k < n; ++k) storage_index_[k] = static_cast<std::uint32_t>(k);
+    if (model_.damping.has_value()) drag_velocity_.resize(n);
 
     rebuild_neighbors();
     // Initial contacts: every pair within 2 r1, with zero spring displacements.
@@ -309,15 +310,17 @@ void Simulation::compute_forces(double dt, bool rotate_pointers, bool kick) {
     const auto& x = particles_.position;
     const auto& v = particles_.velocity;
     const auto& w = particles_.angular_velocity;
-    const auto& f_old = particles_.force;  // F(t), overwritten only by the gather below
-    const bool predict_velocity = model_.damping.has_value() && kick;
+    // In a step of a damped model the drag reads v(t + Δt) as step() predicted it; the
+    // initial evaluation reads v(0).
+    const bool predicted = model_.damping.has_value() && kick;
+    const Vec3* const drag_velocity = predicted ? drag_velocity_.data() : v.data();
     const double h_over_m = 0.5 * dt / constants_.mass;              // ½Δt/m1 [s kg^-1]
     const double h_over_i = 0.5 * dt / constants_.moment_of_inertia;  // ½Δt/I1 [s kg^-1 m^-2]
 
     const double t_start = omp_get_wtime();
     double t_contacts_done = t_start;
-    const ContactPhaseInput input{x.data(), v.data(), w.data(), f_old.data(), lo.data(), hi.data(),
-                                  dt, rotate_pointers, predict_velocity, h_over_m};
+    const ContactPhaseInput input{x.data(), drag_velocity, w.data(), lo.data(), hi.data(),
+                                  dt, rotate_pointers};
     chunk_queue_.reset(n_chunks, threads_);
 #pragma omp parallel num_threads(threads_)
     {
@@ -452,16 +455,28 @@ void Simulation::step() {
     const double* const f = flat(particles_.force);
     const double* const m = flat(particles_.torque);
     const double* const x0 = flat(position_at_rebuild_);
+    double* const u = model_.damping.has_value() ? flat(drag_velocity_) : nullptr;
     const std::size_t n_blocks = (n + particle_block - 1) / particle_block;
 #pragma omp parallel for schedule(static) num_threads(threads_) \
     reduction(max : max_move2) reduction(min : first_bad)
     for (std::size_t b = 0; b < n_blocks; ++b) {
         const std::size_t p0 = b * particle_block;
         const std::size_t p1 = std::min(n, p0 + particle_block);
+        if (u != nullptr) {
+            // The drag's v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1, second order (physics.md
+            // §4): once per particle here, where each pair would form it twice.
 #pragma omp simd
-        for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
-            v[k] += h_over_m * f[k];
-            x[k] += dt * v[k];
+            for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
+                v[k] += h_over_m * f[k];
+                x[k] += dt * v[k];
+                u[k] = v[k] + h_over_m * f[k];
+            }
+        } else {
+#pragma omp simd
+            for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
+                v[k] += h_over_m * f[k];
+                x[k] += dt * v[k];
+            }
         }
         if (!frictionless) kick_block(w, m, h_over_i, p0, p1);
         double block_move2 = 0.0;

@@ -134,6 +134,7 @@ private:
     std::vector<Candidate> outer_candidates_;  ///< pairs within outer_cutoff_ at the outer build
     std::vector<Vec3> position_at_outer_;  ///< at the last grid search; empty before it
     ContactTable table_;
+    std::vector<Vec3> drag_velocity_;  ///< damped models: v(t + Δt) the drag reads [m s^-1]
     std::vector<Vec3> entry_force_;      ///< per table entry: force on its lo particle [N]
     std::vector<Vec3> entry_torque_lo_;  ///< per entry, frictional models only [N m]
     std::vector<Vec3> entry_torque_hi_;  ///< per entry, frictional models only [N m]

@@ -64,10 +64,6 @@ void evaluate_one(const ContactModel& m, ContactArrays& states, std::size_t e,
     PairMotion motion{in.position[i] - in.position[j], in.velocity[i] - in.velocity[j],
                       frictionless ? Vec3::Zero().eval()
                                    : (in.angular_velocity[i] - in.angular_velocity[j]).eval()};
-    if (in.predict_velocity) {
-        // v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1 for the drag: second order (physics.md §4).
-        motion.velocity += in.h_over_m * (in.force_old[i] - in.force_old[j]);
-    }
     write_entry(out, e, evaluate_and_book(m, states, e, s, motion, in.dt, out), !frictionless);
 }
 
@@ -228,13 +224,6 @@ template <bool Frictional, bool Damped>
             vx[l] = vi.x() - vj.x();
             vy[l] = vi.y() - vj.y();
             vz[l] = vi.z() - vj.z();
-            if (in.predict_velocity) {
-                const Vec3& fi = in.force_old[i];
-                const Vec3& fj = in.force_old[j];
-                vx[l] += in.h_over_m * (fi.x() - fj.x());
-                vy[l] += in.h_over_m * (fi.y() - fj.y());
-                vz[l] += in.h_over_m * (fi.z() - fj.z());
-            }
         }
         if constexpr (Frictional) {
             const Vec3& oi = in.angular_velocity[i];
@@ -692,10 +681,7 @@ template <bool Frictional, bool Damped>
         const std::uint32_t j = in.hi[e];
         __builtin_prefetch(in.position[j].data());
         if constexpr (Frictional) __builtin_prefetch(in.angular_velocity[j].data());
-        if constexpr (Damped) {  // what the drag reads
-            __builtin_prefetch(in.velocity[j].data());
-            __builtin_prefetch(in.force_old[j].data());
-        }
+        if constexpr (Damped) __builtin_prefetch(in.velocity[j].data());  // the drag's
     }
 }
 

@@ -41,15 +41,14 @@ struct ContactEvent {
 /// What the contact phase reads: per particle (storage order) and per entry (lo, hi).
 struct ContactPhaseInput {
     const Vec3* position;          ///< x [m]
-    const Vec3* velocity;          ///< v at the half step [m s^-1]; only the drag reads it
+    /// The velocity the drag reads [m s^-1]: in a step, each particle's v(t + Δt) predicted
+    /// as v(t + Δt/2) + ½Δt F(t)/m1, second order (physics.md §4); unused if undamped.
+    const Vec3* velocity;
     const Vec3* angular_velocity;  ///< ω at the half step [rad s^-1]; unused if frictionless
-    const Vec3* force_old;         ///< F(t), for the drag's predicted velocity [N]
     const std::uint32_t* lo;       ///< lo particle of each entry
     const std::uint32_t* hi;       ///< hi particle of each entry
     double dt = 0.0;               ///< Δt [s]; 0 for the initial evaluation
     bool rotate_pointers = false;  ///< turn each live contact's pointers by Δt ω first
-    bool predict_velocity = false;  ///< v_rel += ½Δt (F_lo − F_hi)/m1 (physics.md §4)
-    double h_over_m = 0.0;         ///< ½Δt/m1 [s kg^-1]
 };
 
 /// Where the contact phase writes. Events are appended in entry order; `bad_entry` gets the

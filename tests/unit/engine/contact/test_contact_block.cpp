@@ -31,7 +31,7 @@ bool same_bits(const Vec3& a, const Vec3& b) {
 
 /// Pairs (2k, 2k+1) of particles, one entry each, with the kinds of contact below.
 struct Scene {
-    std::vector<Vec3> x, v, w, f;
+    std::vector<Vec3> x, v, w;
     std::vector<std::uint32_t> lo, hi;
     ContactArrays states;
 };
@@ -81,7 +81,6 @@ Scene make_scene(std::size_t entries, std::uint64_t seed) {
         for (int k = 0; k < 2; ++k) {
             s.v.push_back(Vec3(g(rng), g(rng), g(rng)));
             s.w.push_back(Vec3(g(rng), g(rng), g(rng)) * 1e7);
-            s.f.push_back(Vec3(g(rng), g(rng), g(rng)) * 1e-7);
         }
         s.lo.push_back(static_cast<std::uint32_t>(2 * e));
         s.hi.push_back(static_cast<std::uint32_t>(2 * e + 1));
@@ -104,9 +103,8 @@ Outcome run(const ContactModel& m, Scene s, bool blocks) {
     o.force.assign(n, nan);
     o.torque_lo.assign(n, nan);
     o.torque_hi.assign(n, nan);
-    const ContactPhaseInput in{s.x.data(), s.v.data(), s.w.data(), s.f.data(), s.lo.data(),
-                               s.hi.data(), dt, !m.is_frictionless(), m.damping.has_value(),
-                               0.5 * dt / ice.mass};
+    const ContactPhaseInput in{s.x.data(), s.v.data(), s.w.data(), s.lo.data(), s.hi.data(), dt,
+                               !m.is_frictionless()};
     const bool frictionless = m.is_frictionless();
     const ContactPhaseOutput out{o.force.data(), frictionless ? nullptr : o.torque_lo.data(),
                                  frictionless ? nullptr : o.torque_hi.data(), &o.events, &o.tally,
