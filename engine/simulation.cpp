@@ -464,7 +464,8 @@ void Simulation::step() {
         const std::size_t p1 = std::min(n, p0 + particle_block);
         if (u != nullptr) {
             // The drag's v(t + Δt) ≈ v(t + Δt/2) + ½Δt F(t)/m1, second order (physics.md
-            // §4): once per particle here, where each pair would form it twice.
+            // §4): once per particle here, where each pair would form it twice; in the kick's
+            // own loop (a second pass over the block cost the drift 7–30 % at N_tot = 1e5).
 #pragma omp simd
             for (std::size_t k = 3 * p0; k < 3 * p1; ++k) {
                 v[k] += h_over_m * f[k];
