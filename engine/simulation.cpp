@@ -274,19 +274,47 @@ void Simulation::rebuild_neighbors() {
                          threads_, outer_candidates_);
         position_at_outer_ = particles_.position;
     }
-    // The grid's own test: a pair is kept unless its squared distance is >= cutoff². Every
-    // pair is written and the count advanced by the test, without a branch (a third or so
-    // are kept, in no pattern a predictor could learn).
+    // The grid's own test: a pair is kept unless its squared distance is >= cutoff². Each
+    // thread tests a contiguous share of the outer list, then writes its kept pairs after
+    // those of the shares before it, so the list keeps its order. Every pair is written and
+    // the position advanced by the test, without a branch (a third or so are kept, in no
+    // pattern a predictor could learn).
     const double cutoff2 = neighbor_cutoff_ * neighbor_cutoff_;  // [m²]
-    resize_with_headroom(candidates_, outer_candidates_.size());
-    std::size_t kept = 0;
-    for (const Candidate& c : outer_candidates_) {
-        candidates_[kept] = c;
-        kept += (particles_.position[c.lo_index] - particles_.position[c.hi_index]).squaredNorm() <
-                cutoff2;
+    const std::size_t n_outer = outer_candidates_.size();
+    resize_with_headroom(candidates_, n_outer);
+    resize_with_headroom(outer_kept_, n_outer);
+    std::vector<std::size_t> share_kept(static_cast<std::size_t>(threads_) + 1, 0);
+    const Vec3* const x = particles_.position.data();
+#pragma omp parallel num_threads(threads_)
+    {
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        const auto n_shares = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t begin = n_outer * t / n_shares;
+        const std::size_t end = n_outer * (t + 1) / n_shares;
+        std::size_t kept = 0;
+        for (std::size_t k = begin; k < end; ++k) {
+            const Candidate& c = outer_candidates_[k];
+            const bool keep = (x[c.lo_index] - x[c.hi_index]).squaredNorm() < cutoff2;
+            outer_kept_[k] = keep ? 1 : 0;
+            kept += keep;
+        }
+        share_kept[t + 1] = kept;
+#pragma omp barrier
+        std::size_t at = 0;  // the kept pairs of the shares before this one
+        for (std::size_t u = 0; u <= t; ++u) at += share_kept[u];
+        // Past this share's last kept pair, a pair not kept goes to a scratch slot: the next
+        // slot of the list is the next share's.
+        const std::size_t stop = at + kept;
+        Candidate scratch;
+        for (std::size_t k = begin; k < end; ++k) {
+            *(at < stop ? &candidates_[at] : &scratch) = outer_candidates_[k];
+            at += outer_kept_[k];
+        }
     }
+    std::size_t kept = 0;
+    for (const std::size_t k : share_kept) kept += k;
     candidates_.resize(kept);
-    table_.rebuild(candidates_, particles_.size(), particle_block);
+    table_.rebuild(candidates_, particles_.size(), particle_block, threads_);
     resize_with_headroom(entry_force_, table_.size());
     resize_with_headroom(entry_torque_lo_, model_.is_frictionless() ? 0 : table_.size());
     resize_with_headroom(entry_torque_hi_, model_.is_frictionless() ? 0 : table_.size());

@@ -132,6 +132,7 @@ private:
     CellGrid grid_;
     std::vector<Candidate> candidates_;
     std::vector<Candidate> outer_candidates_;  ///< pairs within outer_cutoff_ at the outer build
+    std::vector<std::uint8_t> outer_kept_;     ///< per outer pair: within the cutoff now (scratch)
     std::vector<Vec3> position_at_outer_;  ///< at the last grid search; empty before it
     ContactTable table_;
     std::vector<Vec3> drag_velocity_;  ///< damped models: v(t + Δt) the drag reads [m s^-1]

@@ -64,18 +64,26 @@ struct ContactArrays {
     static constexpr std::uint32_t no_entry = 0xffffffffU;
 
     /// Every entry k < size() of this becomes entry from[k] of `old`, or the default
-    /// ContactState where from[k] is no_entry. One loop per field.
-    void gather(const ContactArrays& old, const std::uint32_t* from) {
+    /// ContactState where from[k] is no_entry. One loop per field, each split over `threads`
+    /// OpenMP threads (at N_tot = 1e5 the copy is a few ms, a step's worth).
+    void gather(const ContactArrays& old, const std::uint32_t* from, int threads = 1) {
         const std::size_t n = size();
         const auto mine = doubles();
         const auto theirs = old.doubles();
-        for (std::size_t f = 0; f < mine.size(); ++f) {
-            double* to = mine[f]->data();
-            const double* src = theirs[f]->data();
-            for (std::size_t k = 0; k < n; ++k) to[k] = from[k] != no_entry ? src[from[k]] : 0.0;
-        }
-        for (std::size_t k = 0; k < n; ++k) {
-            in_contact[k] = from[k] != no_entry ? old.in_contact[from[k]] : std::uint8_t{0};
+#pragma omp parallel num_threads(threads)
+        {
+            for (std::size_t f = 0; f < mine.size(); ++f) {
+                double* to = mine[f]->data();
+                const double* src = theirs[f]->data();
+#pragma omp for schedule(static) nowait
+                for (std::size_t k = 0; k < n; ++k) {
+                    to[k] = from[k] != no_entry ? src[from[k]] : 0.0;
+                }
+            }
+#pragma omp for schedule(static) nowait
+            for (std::size_t k = 0; k < n; ++k) {
+                in_contact[k] = from[k] != no_entry ? old.in_contact[from[k]] : std::uint8_t{0};
+            }
         }
     }
 

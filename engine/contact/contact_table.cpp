@@ -9,7 +9,7 @@
 namespace dem {
 
 void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
-                           std::size_t block_particles) {
+                           std::size_t block_particles, int threads) {
     const std::size_t n_new = candidates.size();
     resize_with_headroom(new_keys_, n_new);
     resize_with_headroom(lo_index_, n_new);
@@ -44,7 +44,7 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
                       "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
     }
     new_states_.resize(n_new);
-    new_states_.gather(states_, from_old_.data());
+    new_states_.gather(states_, from_old_.data(), threads);
     keys_.swap(new_keys_);
     states_.swap(new_states_);
 

@@ -29,10 +29,11 @@ class ContactTable {
 public:
     /// Replaces the candidate set (sorted by key, no duplicates), keeping state of pairs that
     /// stay; rebuilds the per-particle adjacency for n_particles particles, and the crossing
-    /// lists for blocks of block_particles (≥ 1) particles. Throws SimulationError if a pair
-    /// in contact would be dropped.
+    /// lists for blocks of block_particles (≥ 1) particles; the histories are copied on
+    /// `threads` OpenMP threads. Throws SimulationError if a pair in contact would be
+    /// dropped.
     void rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
-                 std::size_t block_particles);
+                 std::size_t block_particles, int threads = 1);
 
     std::size_t size() const { return keys_.size(); }
     const std::vector<PairKey>& keys() const { return keys_; }
