@@ -233,6 +233,9 @@ Simulation::Simulation(const SimulationConfig& config, InitialState state)
     for (std::size_t k = 0; k < n; ++k) storage_index_[k] = static_cast<std::uint32_t>(k);
     if (model_.damping.has_value()) drag_velocity_.resize(n);
 
+    // Without tangential springs the contact phase reads only the normal history; the table
+    // then neither stores nor copies the other nine fields (at a rebuild, most of its time).
+    table_.keep_tangential_history(!model_.is_frictionless());
     rebuild_neighbors();
     // Initial contacts: every pair within 2 r1, with zero spring displacements.
     for (std::size_t e = 0; e < table_.size(); ++e) {

@@ -8,6 +8,11 @@
 
 namespace dem {
 
+void ContactTable::keep_tangential_history(bool keep) {
+    states_.tangential = keep;
+    states_.resize(states_.size());
+}
+
 void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
                            std::size_t block_particles, int threads) {
     const std::size_t n_new = candidates.size();
@@ -43,6 +48,7 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
                       ", " + std::to_string(keys_[old].hi) +
                       "): the neighbour cutoff is smaller than 2 r1 + δ_c + skin");
     }
+    new_states_.tangential = states_.tangential;
     new_states_.resize(n_new);
     new_states_.gather(states_, from_old_.data(), threads);
     keys_.swap(new_keys_);

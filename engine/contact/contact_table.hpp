@@ -35,6 +35,10 @@ public:
     void rebuild(const std::vector<Candidate>& candidates, std::size_t n_particles,
                  std::size_t block_particles, int threads = 1);
 
+    /// Whether the histories keep the pointer, normal and twist fields (the default); a model
+    /// without tangential springs needs only the normal ones (ContactArrays::tangential).
+    void keep_tangential_history(bool keep);
+
     std::size_t size() const { return keys_.size(); }
     const std::vector<PairKey>& keys() const { return keys_; }
     const std::vector<std::uint32_t>& lo_index() const { return lo_index_; }

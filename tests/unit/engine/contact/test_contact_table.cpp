@@ -82,6 +82,25 @@ TEST(ContactTable, DroppingALiveContactIsAnError) {
     }
 }
 
+TEST(ContactTable, WithoutTangentialHistoryKeepsOnlyTheNormalFields) {
+    ContactTable t;
+    t.keep_tangential_history(false);
+    t.rebuild({pair(0, 1), pair(1, 2)}, 3, 4);
+    t.set_state(1, every_field_set(0.0));
+    // Twice, so the second rebuild writes into the first one's scratch arrays.
+    t.rebuild({pair(0, 2), pair(1, 2)}, 3, 4);
+    t.rebuild({pair(0, 1), pair(0, 2), pair(1, 2)}, 3, 4);
+    ContactState expected;  // the pair (1, 2) kept its normal history, nothing else
+    expected.contact_ratio_sqrt = 11.0;
+    expected.in_contact = true;
+    expect_same(t.state(2), expected);
+    expect_same(t.state(0), ContactState{});
+    expect_same(t.state(1), ContactState{});
+    EXPECT_TRUE(t.states().pointer_lo_x.empty()) << "the tangential fields take no memory";
+    EXPECT_TRUE(t.states().twist.empty());
+    EXPECT_EQ(t.states().contact_ratio_sqrt.size(), 3u);
+}
+
 TEST(ContactTable, CrossingEntriesListTheEntriesReachingIntoABlockFromAnEarlierOne) {
     ContactTable t;
     // Blocks of 2 particles: {0, 1}, {2, 3}, {4}.
