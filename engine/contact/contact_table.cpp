@@ -1,6 +1,7 @@
 #include "engine/contact/contact_table.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <string>
 
 #include "engine/core/check.hpp"
@@ -60,12 +61,17 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
 
     DEM_CHECK(block_particles >= 1, "block_particles must be >= 1");
     const std::size_t n_blocks = (n_particles + block_particles - 1) / block_particles;
-    auto crosses = [&](std::size_t e) {
-        return lo_index_[e] / block_particles != hi_index_[e] / block_particles;
+    // A particle's block by a shift where the block size is a power of two (Simulation's
+    // is): four 64-bit divisions per entry were a quarter of this function's time.
+    const bool power_of_two = std::has_single_bit(block_particles);
+    const int shift = std::countr_zero(block_particles);
+    auto block_of = [&](std::uint32_t p) {
+        return power_of_two ? std::size_t{p} >> shift : std::size_t{p} / block_particles;
     };
+    auto crosses = [&](std::size_t e) { return block_of(lo_index_[e]) != block_of(hi_index_[e]); };
     crossing_offsets_.assign(n_blocks + 1, 0);
     for (std::size_t e = 0; e < n_new; ++e) {
-        if (crosses(e)) ++crossing_offsets_[hi_index_[e] / block_particles + 1];
+        if (crosses(e)) ++crossing_offsets_[block_of(hi_index_[e]) + 1];
     }
     for (std::size_t b = 0; b < n_blocks; ++b) crossing_offsets_[b + 1] += crossing_offsets_[b];
     resize_with_headroom(crossing_entries_, crossing_offsets_[n_blocks]);
@@ -73,7 +79,7 @@ void ContactTable::rebuild(const std::vector<Candidate>& candidates, std::size_t
     fill.assign(crossing_offsets_.begin(), crossing_offsets_.end() - 1);
     for (std::size_t e = 0; e < n_new; ++e) {
         if (crosses(e)) {
-            crossing_entries_[fill[hi_index_[e] / block_particles]++] = static_cast<std::uint32_t>(e);
+            crossing_entries_[fill[block_of(hi_index_[e])]++] = static_cast<std::uint32_t>(e);
         }
     }
 }

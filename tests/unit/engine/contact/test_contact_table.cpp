@@ -119,6 +119,14 @@ TEST(ContactTable, CrossingEntriesListTheEntriesReachingIntoABlockFromAnEarlierO
     EXPECT_TRUE(t.crossing_entries().empty());
 }
 
+TEST(ContactTable, CrossingEntriesAlsoForABlockSizeThatIsNoPowerOfTwo) {
+    ContactTable t;
+    // Blocks of 3 particles: {0, 1, 2}, {3, 4, 5}; entries 1 (1, 3) and 2 (2, 5) cross.
+    t.rebuild({pair(0, 1), pair(1, 3), pair(2, 5), pair(3, 4)}, 6, 3);
+    EXPECT_EQ(t.crossing_offsets(), (std::vector<std::uint32_t>{0, 0, 2}));
+    EXPECT_EQ(t.crossing_entries(), (std::vector<std::uint32_t>{1, 2}));
+}
+
 TEST(ContactTable, LoOffsetsDelimitEachParticlesEntriesAsLo) {
     ContactTable t;
     t.rebuild({pair(0, 1), pair(0, 3), pair(2, 3)}, 4, 4);
