@@ -11,6 +11,7 @@
 #include "engine/contact/contact_block.hpp"
 #include "engine/core/check.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/even_share.hpp"
 #include "engine/core/headroom.hpp"
 
 namespace dem {
@@ -292,8 +293,7 @@ void Simulation::rebuild_neighbors() {
     {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
         const auto n_shares = static_cast<std::size_t>(omp_get_num_threads());
-        const std::size_t begin = n_outer * t / n_shares;
-        const std::size_t end = n_outer * (t + 1) / n_shares;
+        const auto [begin, end] = even_share(n_outer, t, n_shares);
         std::size_t kept = 0;
         for (std::size_t k = begin; k < end; ++k) {
             const Candidate& c = outer_candidates_[k];

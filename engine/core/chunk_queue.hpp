@@ -23,6 +23,8 @@
 #include <memory>
 #include <optional>
 
+#include "engine/core/even_share.hpp"
+
 namespace dem {
 
 class ChunkQueue {
@@ -36,8 +38,7 @@ public:
             threads_ = t_count;
         }
         for (std::size_t t = 0; t < threads_; ++t) {
-            const std::uint64_t front = n_chunks * t / threads_;
-            const std::uint64_t back = n_chunks * (t + 1) / threads_;
+            const auto [front, back] = even_share(n_chunks, t, threads_);
             shares_[t].range.store(pack(front, back), std::memory_order_relaxed);
         }
     }

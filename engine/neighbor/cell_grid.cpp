@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "engine/core/check.hpp"
+#include "engine/core/even_share.hpp"
 #include "engine/core/headroom.hpp"
 
 namespace dem {
@@ -20,13 +21,6 @@ constexpr int max_digit_bits = 11;  ///< 2048 buckets: one histogram fits in L1 
 /// Runs longer than this (only in clouds far denser than DEM packings) use std::sort instead
 /// of insertion sort, which would be quadratic in them [1].
 constexpr std::size_t insertion_sort_limit = 32;
-
-/// Thread t's share [begin, end) of n items split into `parts` contiguous blocks.
-std::pair<std::size_t, std::size_t> block(std::size_t n, int t, int parts) {
-    const auto p = static_cast<std::size_t>(parts);
-    const auto i = static_cast<std::size_t>(t);
-    return {n * i / p, n * (i + 1) / p};
-}
 
 /// Sorts one lo's candidates by hi (their keys differ only there).
 void sort_run(Candidate* first, Candidate* last) {
@@ -59,7 +53,8 @@ void CellGrid::sort_by_key(std::size_t n, std::uint64_t key_min, std::uint64_t k
     {
         const int t = omp_get_thread_num();
         const int team = omp_get_num_threads();
-        const auto [begin, end] = block(n, t, team);
+        const auto [begin, end] =
+            even_share(n, static_cast<std::size_t>(t), static_cast<std::size_t>(team));
         std::uint32_t* count = digit_count_.data() + static_cast<std::size_t>(t) * buckets;
         for (int pass = 0; pass < passes; ++pass) {
             // Ping-pong between the two buffers; after an odd number of passes the result is
@@ -200,7 +195,8 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<P
         std::vector<Candidate>& mine = per_thread_[static_cast<std::size_t>(t)];
         mine.clear();
         // Blocks of about n / threads particles, cut at cell boundaries.
-        const auto [s_begin, s_end] = block(n, t, omp_get_num_threads());
+        const auto [s_begin, s_end] = even_share(n, static_cast<std::size_t>(t),
+                                                 static_cast<std::size_t>(omp_get_num_threads()));
         const auto cell_at = [&](std::size_t s) {
             return static_cast<std::size_t>(
                 std::lower_bound(cell_begin_.begin(), cell_begin_.begin() + n_cells, s) -
