@@ -38,21 +38,15 @@ if(NOT HDF5_IS_PARALLEL)
         "(jobs/setup-debian.sh does), or point HDF5_ROOT at a parallel HDF5.")
 endif()
 
-# The version string: git describe when building from a checkout.
+# The version string: git describe of the source tree, asked at every build
+# (cmake/dustdem_build_info.cmake, run by campaign/CMakeLists.txt), so a rebuild after a pull
+# names the new commit. A source tree without .git (a container build, an archive) can be
+# told its commit: -DDUSTDEM_GIT_COMMIT=... (the Dockerfile's build argument of the same
+# name); a commit given so is used as it is.
 find_package(Git QUIET)
-set(DUSTDEM_GIT_COMMIT "unknown")
-if(GIT_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/.git)
-    execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
-        WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-        OUTPUT_VARIABLE DUSTDEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    if(NOT DUSTDEM_GIT_COMMIT)
-        set(DUSTDEM_GIT_COMMIT "unknown")
-    endif()
-endif()
-# A source tree without .git (a container build, an archive) can be told its commit:
-# -DDUSTDEM_GIT_COMMIT=... (the Dockerfile's build argument of the same name).
+set(DUSTDEM_GIT_COMMIT_GIVEN "")
 if(DEFINED CACHE{DUSTDEM_GIT_COMMIT} AND NOT "$CACHE{DUSTDEM_GIT_COMMIT}" STREQUAL "")
-    set(DUSTDEM_GIT_COMMIT "$CACHE{DUSTDEM_GIT_COMMIT}")
+    set(DUSTDEM_GIT_COMMIT_GIVEN "$CACHE{DUSTDEM_GIT_COMMIT}")
 endif()
 
 add_subdirectory(engine)

@@ -34,8 +34,8 @@ dustdem_add_tier(long ${CMAKE_CURRENT_SOURCE_DIR}/physics/long dustdem::engine)
 # Tiers with their own CMakeLists: mpi (ranks), cli (runs the dustdem executable),
 # reduce (reducer and plots end to end), docs (the config JSON Schema), python (the reader),
 # install (cmake --install and a consumer project), faults (fault injection), jobs (the
-# scripts of jobs/ that are not campaigns).
-foreach(dir mpi cli reduce docs python install faults jobs)
+# scripts of jobs/ that are not campaigns), build (what the build writes into the binary).
+foreach(dir mpi cli reduce docs python install faults jobs build)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
         add_subdirectory(${dir})
     endif()
